@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB CEMCD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(CEMCD_BENCH_SOURCES)
+  add_executable(cemcd_bench ${CEMCD_BENCH_SOURCES})
+  target_link_libraries(cemcd_bench PRIVATE cemcd_cli benchmark::benchmark)
+endif()

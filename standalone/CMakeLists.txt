@@ -1,0 +1,21 @@
+# The core: no I/O, no TOML, no YADE. Eigen is header-only and not needed yet.
+file(GLOB CEMCD_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(cemcd_core STATIC ${CEMCD_CORE_SOURCES})
+target_include_directories(cemcd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set_target_properties(cemcd_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The command-line program: case files, outputs, benchmark.
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+file(GLOB CEMCD_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+list(FILTER CEMCD_CLI_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(cemcd_cli STATIC ${CEMCD_CLI_SOURCES})
+target_include_directories(cemcd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(cemcd_cli PUBLIC cemcd_core tomlplusplus::tomlplusplus CLI11::CLI11
+                                       fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(cemcd_cli PUBLIC CEMCD_VERSION="${PROJECT_VERSION}")
+add_executable(cemcd ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
+target_link_libraries(cemcd PRIVATE cemcd_cli)

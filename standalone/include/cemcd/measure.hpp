@@ -1,0 +1,60 @@
+// Measurements from a world's state: stress from contact forces (paper Eqs.
+// 12-13), principal stresses, p*, q*, void ratio, coordination, bond counts.
+// Sign convention (soil mechanics): compression positive.
+#pragma once
+
+#include <optional>
+
+#include "cemcd/world.hpp"
+
+namespace cemcd {
+
+// 2D Cauchy stress, Pa, compression positive.
+struct Stress2 {
+  double xx = 0.0, xy = 0.0, yx = 0.0, yy = 0.0;
+};
+
+struct Principal {
+  double s1 = 0.0;     // major principal stress, Pa (s1 >= s3)
+  double s3 = 0.0;     // minor principal stress, Pa
+  double angle = 0.0;  // direction of s1 from the x axis, rad, in (-pi/2, pi/2]
+};
+
+// A horizontal slab [y_lo, y_hi) of the sample; disks count by their centre.
+struct Slab {
+  double y_lo = 0.0, y_hi = 0.0;  // m
+};
+
+// sigma_ab = -(1/V) sum_{p in V} sum_{c in p} f^c_a r^c_b, with f^c the force
+// on p at c and r^c from p's centre to the contact point (Eqs. 12-13; the minus
+// makes compression positive). Disk-wall contacts count on the disk's side.
+// Whole sample if slab is empty; volume in m^2 (per unit thickness).
+Stress2 stress_tensor(const World& world, double volume, std::optional<Slab> slab = std::nullopt);
+
+// Principal stresses of the symmetric part.
+Principal principal(const Stress2& s);
+
+// p* = (s1 + s3) / (2 scale), q* = (s1 - s3) / (2 scale); scale = h*sigma_a, Pa (Eq. 11).
+double p_star(const Principal& p, double scale);
+double q_star(const Principal& p, double scale);
+
+// Area between the walls over the periodic width, m^2; empty if the world has
+// no two walls or is not periodic.
+std::optional<double> sample_volume(const World& world);
+
+// Total disk area, m^2 (within the slab if given: disks counted by centre).
+double solid_area(const World& world, std::optional<Slab> slab = std::nullopt);
+
+// e = V_voids / V_particles = V / V_p - 1.
+double void_ratio(double volume, double solid_area);
+
+struct ContactCounts {
+  int contacts = 0;        // disk-disk and disk-wall contacts (World::contacts())
+  int disk_contacts = 0;   // disk-disk only
+  int bonded = 0;          // with an intact bond
+  double coordination = 0.0;  // 2 * disk_contacts / number of disks with at least one contact
+  double kappa = 0.0;      // bonded / contacts (0 if none)
+};
+ContactCounts count_contacts(const World& world, std::optional<Slab> slab = std::nullopt);
+
+}  // namespace cemcd

@@ -1,0 +1,107 @@
+// The complete state of a world as plain data: what a checkpoint saves and a
+// resume restores, byte for byte. Nothing here is derived scratch (neighbour
+// grids, solver constraints): those are rebuilt from this.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "cemcd/types.hpp"
+
+namespace cemcd {
+
+// What the NLGS touches of a body: velocity and inverse mass. Disks are
+// isotropic (imx = imy = 1/m); the top wall is not (imx = 0 while it is driven
+// horizontally, imy = 1/M_wall while it is stress-controlled).
+struct SolverBody {
+  double vx = 0.0, vy = 0.0;    // m/s
+  double w = 0.0;               // rad/s
+  double imx = 0.0, imy = 0.0;  // inverse mass per axis, m/kg
+  double iI = 0.0;              // inverse moment of inertia, 1/(kg m)
+};
+
+// Disk flags.
+enum DiskFlag : std::uint8_t {
+  kFixed = 1,           // never moves
+  kOnBottomWall = 2,    // moves rigidly with the bottom wall (shear phase)
+  kOnTopWall = 4,       // moves rigidly with the top wall (shear phase)
+};
+
+struct ExternalLoad {
+  std::int32_t body = 0;  // internal disk index
+  double fx = 0.0, fy = 0.0;  // N/m
+  double torque = 0.0;        // N
+};
+
+// Disks, in internal (cell) order; id[k] is the case-file id of disk k.
+// solver has n_disks() + 2 entries: the disks, then the bottom and the top wall.
+struct Disks {
+  std::vector<std::int32_t> id;
+  std::vector<double> x, y, theta, r;  // m, m, rad, m
+  std::vector<std::uint8_t> flags;     // DiskFlag bits
+  std::vector<SolverBody> solver;
+  std::vector<ExternalLoad> loads;     // sparse: only disks that have one
+  std::size_t size() const { return id.size(); }
+};
+
+enum class WallMode : std::uint8_t {
+  Fixed,   // does not move vertically
+  Stress,  // vertical motion free under a constant imposed force (stress-controlled)
+};
+
+struct Wall {
+  bool present = false;
+  double y = 0.0;               // m
+  double x_shift = 0.0;         // cumulative horizontal displacement, m
+  WallMode mode = WallMode::Fixed;
+  double sigma = 0.0;           // imposed stress, Pa (compression positive: pushes towards the disks)
+  double mass = 0.0;            // kg/m, used when mode == Stress
+};
+
+// One persistent contact (a neighbour pair within the detection margin).
+// Invariant: i < j for disk pairs; j < 0 for a wall.
+struct Contact {
+  std::int32_t i = 0;      // internal disk index
+  std::int32_t j = 0;      // internal disk index, or kBottomWall / kTopWall
+  std::int32_t shift = 0;  // periodic image of j: x_j + shift * width
+  std::uint8_t bonded = 0; // 1: intact cemented bond
+  std::uint8_t anchor = 0; // bond zone fixed to 0: i, 1: j (flips when bodies are renumbered)
+  std::uint8_t pad[2] = {0, 0};
+  // Bond (paper Fig. 6b), with A the anchor and B the other body: the
+  // material point of B at the contact when the bond formed, in B's body
+  // frame, and where it was then in A's body frame. The bond breaks once that
+  // point is more than Omega from there, in A's frame. A wall's frame
+  // translates with it (x_shift, y).
+  double point_b[2] = {0.0, 0.0};  // m
+  double ref_a[2] = {0.0, 0.0};    // m
+  // Accumulated impulses of the last step: normal (compression positive),
+  // tangential (on j along t = perp(n)), rolling (couple on i; -couple on j).
+  double impulse[3] = {0.0, 0.0, 0.0};  // N s/m, N s/m, N s
+};
+
+struct Counters {
+  std::int64_t step = 0;            // steps done
+  double time = 0.0;                // s
+  double drift = 0.0;               // bound on relative displacement since the last neighbour rebuild, m
+  std::int64_t rebuilds = 0;        // neighbour-list rebuilds
+  std::int64_t bonds_formed = 0;
+  std::int64_t bonds_broken = 0;
+  std::int64_t unconverged_steps = 0;  // steps that reached max_iter
+  std::int64_t next_reorder = 0;       // rebuild count at which bodies are next sorted into cell order
+};
+
+struct WorldState {
+  Vec2 gravity{0.0, 0.0};
+  double density = 2600.0;
+  bool periodic = false;
+  double width = 0.0;  // periodic width, m (0 if not periodic)
+  Wall bottom, top;
+  ContactLaw bonded_law, unbonded_law;
+  BondKinetics kinetics;
+  SolverSettings solver;
+  Disks disks;
+  std::vector<Contact> contacts;  // sorted by (i, j, shift)
+  Counters counters;
+};
+
+}  // namespace cemcd

@@ -1,0 +1,104 @@
+// Plain settings and definitions of the cemcd core. Every field carries its
+// unit and default. 2D, quantities per unit thickness: force N/m, stress Pa,
+// mass kg/m, torque N (N m/m), impulse N s/m.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace cemcd {
+
+struct Vec2 {
+  double x = 0.0;
+  double y = 0.0;
+};
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+inline double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+inline double norm(Vec2 a) { return std::sqrt(dot(a, a)); }
+// Counterclockwise perpendicular: the contact tangent is t = perp(n).
+inline Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
+
+// The cemented-bond contact law (paper Sec. II B, Eqs. 4-8).
+// A bonded contact carries f_a = h * l * sigma_a; an unbonded one f_a = 0.
+struct ContactLaw {
+  double h = 0.1;         // bond width / l, dimensionless
+  double sigma_a = 30e3;  // tensile strength of the cement, Pa
+  double mu_s = 0.3;      // sliding friction coefficient, dimensionless
+  double mu_r = 0.0167;   // rolling friction coefficient (threshold mu_r*l*(f_n+f_a)), dimensionless
+
+  // Largest tension a bond of mean diameter l [m] supports, N/m (Eq. 4).
+  double tensile_threshold(double l) const { return h * l * sigma_a; }
+};
+
+// When contacts become bonded.
+enum class BondCreation : std::uint8_t {
+  Never,     // no bond ever forms
+  Touching,  // contacts within delta_c when bonding is (re)initialised are bonded; later ones are not
+  Always,    // also every new contact within delta_c, at every step
+};
+
+// Bond kinetics (paper Sec. II B 3, Fig. 6), both relative to l.
+struct BondKinetics {
+  double delta_c = 0.005;  // creation gap / l, dimensionless
+  double omega = 0.005;    // radius of the rupture zone Omega / l, dimensionless
+  BondCreation creation = BondCreation::Touching;
+};
+
+struct SolverSettings {
+  double dt = 1e-4;       // time step, s
+  double tol = 1e-6;      // NLGS convergence: quadratic mean of impulse changes / mean impulse, dimensionless
+  double tol_max = 1e-4;  // NLGS convergence: largest impulse change / mean impulse, dimensionless
+  int max_iter = 2000;    // NLGS sweeps per step, cap (reaching it is reported, never silent)
+  int check_every = 5;    // NLGS sweeps between two convergence checks
+  double verlet_margin = 0.1;  // neighbour-list margin / smallest diameter, dimensionless
+};
+
+// One disk as given by a case file. Ids are the order of definition.
+struct DiskDef {
+  double x = 0.0, y = 0.0;  // centre, m
+  double r = 0.0;           // radius, m
+  double theta = 0.0;       // angle, rad
+  double vx = 0.0, vy = 0.0;  // velocity, m/s
+  double w = 0.0;             // angular velocity, rad/s
+  bool fixed = false;         // never moves
+  double fx = 0.0, fy = 0.0;  // constant external force, N/m
+  double torque = 0.0;        // constant external torque, N
+};
+
+// Everything the core needs to build a world.
+struct WorldDef {
+  Vec2 gravity{0.0, 0.0};                // m/s^2
+  double density = 2600.0;               // kg/m^3 (mass per unit thickness m = rho*pi*r^2)
+  std::optional<double> periodic_width;  // m; periodic in x over [0, width)
+  std::optional<double> bottom_wall;     // y of a fixed flat wall below the disks, m
+  std::optional<double> top_wall;        // y of a flat wall above the disks, m
+  std::optional<double> top_wall_mass;   // kg/m; default: rho * width * mean diameter (one layer of disks)
+  ContactLaw bonded_law;                 // law of intact bonds
+  ContactLaw unbonded_law;               // law of contacts without an intact bond (f_a = 0 whatever h, sigma_a)
+  BondKinetics kinetics;
+  SolverSettings solver;
+  std::vector<DiskDef> disks;
+};
+
+// Bad input: names the offending key (or disk) and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string key, const std::string& what)
+      : std::runtime_error(key + ": " + what), key_(std::move(key)) {}
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
+};
+
+// Contact endpoints that are walls (contacts.csv convention).
+inline constexpr std::int32_t kBottomWall = -1;
+inline constexpr std::int32_t kTopWall = -2;
+
+}  // namespace cemcd

@@ -1,0 +1,107 @@
+#include "bonds.hpp"
+
+#include <cmath>
+
+#include "geometry.hpp"
+
+namespace cemcd::detail {
+namespace {
+
+struct Frame {
+  double ox = 0.0, oy = 0.0;  // origin, m (unwrapped x)
+  double c = 1.0, s = 0.0;    // cos, sin of the body's angle
+  Vec2 to_world(const double p[2]) const { return {ox + c * p[0] - s * p[1], oy + s * p[0] + c * p[1]}; }
+  Vec2 to_body(Vec2 w) const {
+    const double dx = w.x - ox, dy = w.y - oy;
+    return {c * dx + s * dy, -s * dx + c * dy};
+  }
+};
+
+// Frames of the two sides: i's, and j's (its periodic image, or the wall's).
+void frames(const WorldState& s, const Contact& ct, Frame& fi, Frame& fj) {
+  const Disks& d = s.disks;
+  fi = Frame{d.x[ct.i], d.y[ct.i], std::cos(d.theta[ct.i]), std::sin(d.theta[ct.i])};
+  if (ct.j == kBottomWall) {
+    fj = Frame{s.bottom.x_shift, s.bottom.y, 1.0, 0.0};
+  } else if (ct.j == kTopWall) {
+    fj = Frame{s.top.x_shift, s.top.y, 1.0, 0.0};
+  } else {
+    fj = Frame{d.x[ct.j] + ct.shift * s.width, d.y[ct.j], std::cos(d.theta[ct.j]),
+               std::sin(d.theta[ct.j])};
+  }
+}
+
+}  // namespace
+
+void anchor_bond(const WorldState& s, Contact& c) {
+  Frame fi, fj;
+  frames(s, c, fi, fj);
+  const PairGeometry g = pair_geometry(s, c);
+  const Frame& fa = c.anchor ? fj : fi;
+  const Frame& fb = c.anchor ? fi : fj;
+  // B's material point at the contact: on B's surface, facing A.
+  Vec2 pb;
+  if (c.anchor == 0) {
+    // B = j: j's surface point towards i (a wall: the foot of i on it).
+    if (c.j < 0) {
+      pb = {fi.ox, fj.oy};
+    } else {
+      pb = {fj.ox - g.rj * g.nx, fj.oy - g.rj * g.ny};
+    }
+  } else {
+    pb = {fi.ox + g.ri * g.nx, fi.oy + g.ri * g.ny};  // B = i
+  }
+  const Vec2 in_b = fb.to_body(pb);
+  const Vec2 in_a = fa.to_body(pb);
+  c.point_b[0] = in_b.x;
+  c.point_b[1] = in_b.y;
+  c.ref_a[0] = in_a.x;
+  c.ref_a[1] = in_a.y;
+}
+
+double bond_displacement(const WorldState& s, const Contact& c) {
+  Frame fi, fj;
+  frames(s, c, fi, fj);
+  const Frame& fa = c.anchor ? fj : fi;
+  const Frame& fb = c.anchor ? fi : fj;
+  const Vec2 now = fa.to_body(fb.to_world(c.point_b));
+  return std::hypot(now.x - c.ref_a[0], now.y - c.ref_a[1]);
+}
+
+int break_bonds(WorldState& s) {
+  int broken = 0;
+  for (Contact& c : s.contacts) {
+    if (!c.bonded) continue;
+    const double l = c.j < 0 ? 2.0 * s.disks.r[c.i] : s.disks.r[c.i] + s.disks.r[c.j];
+    if (bond_displacement(s, c) > s.kinetics.omega * l) {
+      c.bonded = 0;  // for good: the contact takes the unbonded (residual) law
+      ++broken;
+    }
+  }
+  s.counters.bonds_broken += broken;
+  return broken;
+}
+
+int form_bonds(WorldState& s, bool reanchor) {
+  int formed = 0;
+  for (Contact& c : s.contacts) {
+    if (c.bonded) {
+      if (reanchor) {
+        c.anchor = 0;
+        anchor_bond(s, c);
+      }
+      continue;
+    }
+    const PairGeometry g = pair_geometry(s, c);
+    if (g.gap < s.kinetics.delta_c * g.l) {
+      ++formed;
+      c.bonded = 1;
+      c.anchor = 0;
+      anchor_bond(s, c);
+    }
+  }
+  s.counters.bonds_formed += formed;
+  return formed;
+}
+
+}  // namespace cemcd::detail

@@ -1,0 +1,167 @@
+#include "nlgs.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact_law.hpp"
+#include "geometry.hpp"
+
+namespace cemcd::detail {
+namespace {
+
+// Contacts are sorted by their first disk, so neighbours in the list share a
+// body. Visiting them in kStride interleaved runs keeps successive updates on
+// different bodies (no store-to-load stall) while staying cache-friendly.
+constexpr std::size_t kStride = 4;
+
+struct LocalVelocity {
+  double un, ut, wr;
+};
+
+inline LocalVelocity local_velocity(const Constraint& c, const SolverBody& A, const SolverBody& B) {
+  const double dvx = B.vx - A.vx, dvy = B.vy - A.vy;
+  return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * c.rb - A.w * c.ra,
+          A.w - B.w};
+}
+
+// The exact local solution for the current velocities, into p_new.
+inline Status local_solve(const Constraint& c, const SolverBody& A, const SolverBody& B,
+                          double p_new[3]) {
+  const LocalVelocity u = local_velocity(c, A, B);
+  // Sticking trial with the precomputed inverse: u' = 0.
+  p_new[0] = c.p[0] - (c.k_nn * u.un + c.k_nt * u.ut + c.k_nr * u.wr);
+  p_new[1] = c.p[1] - (c.k_nt * u.un + c.k_tt * u.ut + c.k_tr * u.wr);
+  p_new[2] = c.p[2] - (c.k_nr * u.un + c.k_tr * u.ut + c.k_rr * u.wr);
+  const double S = p_new[0] + c.fa;
+  if (S >= 0.0 && std::abs(p_new[1]) <= c.mu * S && std::abs(p_new[2]) <= c.mur * S) {
+    return Status::Stick;
+  }
+  // Otherwise the exact case analysis on the full block.
+  const LocalW W = delassus(A, B, c.nx, c.ny, c.ra, c.rb);
+  const double q[3] = {u.un - (W.nn * c.p[0] + W.nt * c.p[1]),
+                       u.ut - (W.nt * c.p[0] + W.tt * c.p[1] + W.tr * c.p[2]),
+                       u.wr - (W.tr * c.p[1] + W.rr * c.p[2])};
+  return solve_local_exact(W, q, c.fa, c.mu, c.mur, c.rolling != 0, p_new);
+}
+
+inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBody& A,
+                  SolverBody& B) {
+  const double ix = dn * c.nx - dt * c.ny;  // impulse on b: dn n + dt t
+  const double iy = dn * c.ny + dt * c.nx;
+  A.vx -= A.imx * ix;
+  A.vy -= A.imy * iy;
+  A.w += A.iI * (dr - c.ra * dt);
+  B.vx += B.imx * ix;
+  B.vy += B.imy * iy;
+  B.w -= B.iI * (dr + c.rb * dt);
+}
+
+}  // namespace
+
+void prepare(const WorldState& s, std::vector<Constraint>& out) {
+  const Disks& d = s.disks;
+  const double dt = s.solver.dt;
+  const std::size_t nc = s.contacts.size();
+  out.clear();
+  out.reserve(nc);
+  const std::size_t run = (nc + kStride - 1) / kStride;
+  for (std::size_t k = 0; k < run; ++k) {
+    for (std::size_t r = 0; r < kStride; ++r) {
+      const std::size_t idx = r * run + k;
+      if (idx >= nc) continue;
+      const Contact& ct = s.contacts[idx];
+      const std::int32_t a = solver_index(d, ct.i);
+      const std::int32_t b = ct.j < 0 ? wall_solver_index(d, ct.j) : solver_index(d, ct.j);
+      if (a == b) continue;  // both parts of one rigid body (disks attached to a wall)
+      const SolverBody& A = d.solver[a];
+      const SolverBody& B = d.solver[b];
+      if (A.imx + A.imy + A.iI + B.imx + B.imy + B.iI == 0.0) continue;  // nothing can move
+      const PairGeometry g = pair_geometry(s, ct);
+      const ContactLaw& law = ct.bonded ? s.bonded_law : s.unbonded_law;
+      Constraint c;
+      c.a = a;
+      c.b = b;
+      c.contact = static_cast<std::int32_t>(idx);
+      c.nx = g.nx;
+      c.ny = g.ny;
+      c.ra = g.ri;
+      c.rb = g.rj;
+      c.fa = ct.bonded ? law.tensile_threshold(g.l) * dt : 0.0;
+      c.mu = law.mu_s;
+      c.mur = law.mu_r * g.l;
+      c.rolling = c.mur > 0.0 ? 1 : 0;
+      c.inv_l = 1.0 / g.l;
+      // Unbonded: predicted gap (apart at the end of the step => no force).
+      // Bonded: the cement holds the present gap; only an overlap is corrected.
+      c.bias = (ct.bonded ? std::min(g.gap, 0.0) : g.gap) / dt;
+      invert_block(delassus(A, B, c.nx, c.ny, c.ra, c.rb), c.rolling != 0, c);
+      c.p[0] = ct.impulse[0];
+      c.p[1] = ct.impulse[1];
+      c.p[2] = c.rolling ? ct.impulse[2] : 0.0;
+      out.push_back(c);
+    }
+  }
+}
+
+void warm_start(const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies) {
+  for (const Constraint& c : cs) apply(c, c.p[0], c.p[1], c.p[2], bodies[c.a], bodies[c.b]);
+}
+
+void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies) {
+  for (Constraint& c : cs) {
+    SolverBody& A = bodies[c.a];
+    SolverBody& B = bodies[c.b];
+    double p[3];
+    local_solve(c, A, B, p);
+    apply(c, p[0] - c.p[0], p[1] - c.p[1], p[2] - c.p[2], A, B);
+    c.p[0] = p[0];
+    c.p[1] = p[1];
+    c.p[2] = p[2];
+  }
+}
+
+Residual check(const std::vector<Constraint>& cs, const std::vector<SolverBody>& bodies) {
+  Residual r;
+  double sum_dp2 = 0.0, max_dp2 = 0.0, sum_p = 0.0;
+  std::size_t n_loaded = 0;
+  for (const Constraint& c : cs) {
+    double p[3];
+    const Status st = local_solve(c, bodies[c.a], bodies[c.b], p);
+    const double dn = p[0] - c.p[0], dt = p[1] - c.p[1], dr = (p[2] - c.p[2]) * c.inv_l;
+    const double dp2 = dn * dn + dt * dt + dr * dr;
+    const double pr = c.p[2] * c.inv_l;
+    const double pn = std::sqrt(c.p[0] * c.p[0] + c.p[1] * c.p[1] + pr * pr);
+    sum_dp2 += dp2;
+    max_dp2 = std::max(max_dp2, dp2);
+    if (pn > 0.0 || dp2 > 0.0) {
+      sum_p += pn;
+      ++n_loaded;
+    }
+    switch (st) {
+      case Status::Open: ++r.open; break;
+      case Status::Stick: ++r.stick; break;
+      case Status::Slide: ++r.slide; break;
+      case Status::Roll: ++r.roll; break;
+    }
+  }
+  if (n_loaded == 0) return r;  // nothing loaded, nothing moving: converged
+  const double mean_p = sum_p / static_cast<double>(n_loaded);
+  if (!(mean_p > 0.0)) {
+    r.qm = r.max = HUGE_VAL;
+    return r;
+  }
+  r.qm = std::sqrt(sum_dp2 / static_cast<double>(n_loaded)) / mean_p;
+  r.max = std::sqrt(max_dp2) / mean_p;
+  return r;
+}
+
+void store(const std::vector<Constraint>& cs, WorldState& s) {
+  for (const Constraint& c : cs) {
+    double* imp = s.contacts[c.contact].impulse;
+    imp[0] = c.p[0];
+    imp[1] = c.p[1];
+    imp[2] = c.p[2];
+  }
+}
+
+}  // namespace cemcd::detail

@@ -1,0 +1,134 @@
+// Cemented bonds: tension up to f_a = h l sigma_a, rupture after Omega, and
+// the rolling threshold through the tangential-rolling coupling.
+#include <gtest/gtest.h>
+
+#include "helpers.hpp"
+
+using namespace cemcd;
+using namespace cemcd::test;
+
+namespace {
+
+ContactLaw cement(double mu_r) {
+  ContactLaw law;
+  law.h = 0.1;
+  law.sigma_a = 30e3;
+  law.mu_s = 0.3;
+  law.mu_r = mu_r;
+  return law;
+}
+
+// Disk 0 fixed at the origin, disk 1 bonded to it at angle 0 (to its right),
+// or on top (angle 90 deg), touching.
+WorldDef bonded_pair(bool on_top, DiskDef& loaded) {
+  WorldDef def = base_def();
+  def.bonded_law = cement(0.0167);
+  def.unbonded_law = frictional(0.3);
+  def.kinetics.creation = BondCreation::Touching;
+  const double r = 0.005;
+  DiskDef a = disk(0.0, 0.0, r);
+  a.fixed = true;
+  def.disks.push_back(a);
+  loaded = on_top ? disk(0.0, 2 * r, r) : disk(2 * r, 0.0, r);
+  return def;
+}
+
+}  // namespace
+
+TEST(Bonds, TensionBelowThresholdHolds) {
+  DiskDef b;
+  WorldDef def = bonded_pair(false, b);
+  const double l = 0.01, fa = 0.1 * l * 30e3;  // 30 N/m
+  b.fx = 0.8 * fa;                             // pull away from disk 0
+  def.disks.push_back(b);
+  World world(def);
+  for (int k = 0; k < 200; ++k) world.step();
+  const auto cs = world.contacts();
+  const ContactView* c = find_contact(cs, 0, 1);
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->bonded);
+  EXPECT_NEAR(c->fn, -0.8 * fa, 1e-9 * fa);  // tension equal to the pull
+  EXPECT_NEAR(world.disks()[1].vx, 0.0, 1e-12);
+  EXPECT_NEAR(world.disks()[1].x, 0.01, 1e-12);
+}
+
+TEST(Bonds, TensionAboveThresholdOpensAndBreaksAfterOmega) {
+  DiskDef b;
+  WorldDef def = bonded_pair(false, b);
+  const double l = 0.01, fa = 0.1 * l * 30e3, dt = def.solver.dt;
+  b.fx = 1.5 * fa;
+  def.disks.push_back(b);
+  World world(def);
+  const double m = disk_mass(def.density, 0.005);
+  const double a_bonded = (1.5 * fa - fa) / m;
+  // Implicit Euler: after k steps x_k = a dt^2 k (k+1) / 2; the bond breaks
+  // at the first step where x_k > Omega l.
+  const double omega_l = 0.005 * l;
+  int k_break = 1;
+  while (a_bonded * dt * dt * k_break * (k_break + 1) / 2 <= omega_l) ++k_break;
+  for (int k = 1; k < k_break; ++k) {
+    world.step();
+    const auto cs = world.contacts();
+    const ContactView* c = find_contact(cs, 0, 1);
+    ASSERT_NE(c, nullptr) << "step " << k;
+    ASSERT_TRUE(c->bonded) << "step " << k;
+    EXPECT_NEAR(c->fn, -fa, 1e-9 * fa) << "full tension while opening";
+    EXPECT_NEAR(world.disks()[1].vx, k * dt * a_bonded, 1e-12);
+  }
+  const StepReport rep = world.step();
+  EXPECT_EQ(rep.bonds_broken, 1) << "breaks at step " << k_break;
+  EXPECT_EQ(world.state().counters.bonds_broken, 1);
+  // Broken for good: no tension any more, free flight at F/m.
+  const double v0 = world.disks()[1].vx;
+  world.step();
+  EXPECT_NEAR(world.disks()[1].vx - v0, dt * 1.5 * fa / m, 1e-12);
+  for (const ContactView& c : world.contacts()) EXPECT_FALSE(c.bonded);
+}
+
+TEST(Bonds, RollingThresholdThroughTangentialCoupling) {
+  // Disk 1 bonded on top of fixed disk 0, pushed horizontally at its centre:
+  // the tangential force F at the contact (lever r) is balanced by the
+  // rolling couple |M| = r F, which holds while r F < mu_r l f_a (sliding
+  // would need F > mu_s f_a, far higher).
+  const double r = 0.005, l = 0.01, fa = 0.1 * l * 30e3, mu_r = 0.0167;
+  const double F_roll = mu_r * l * fa / r;
+  for (double frac : {0.5, 0.95}) {
+    DiskDef b;
+    WorldDef def = bonded_pair(true, b);
+    b.fx = frac * F_roll;
+    def.disks.push_back(b);
+    World world(def);
+    for (int k = 0; k < 100; ++k) world.step();
+    const auto cs = world.contacts();
+    const ContactView* c = find_contact(cs, 0, 1);
+    ASSERT_NE(c, nullptr);
+    EXPECT_TRUE(c->bonded);
+    // n = (0, 1), t = (-1, 0): the contact pushes disk 1 back with ft t = -F x.
+    EXPECT_NEAR(c->ft, frac * F_roll, 1e-9 * F_roll);
+    EXPECT_NEAR(c->m, -r * frac * F_roll, 1e-9 * r * F_roll);
+    EXPECT_NEAR(c->fn, 0.0, 1e-9 * F_roll);
+    EXPECT_NEAR(world.disks()[1].vx, 0.0, 1e-12);
+    EXPECT_NEAR(world.disks()[1].w, 0.0, 1e-10);
+  }
+  {
+    DiskDef b;
+    WorldDef def = bonded_pair(true, b);
+    b.fx = 1.2 * F_roll;
+    def.disks.push_back(b);
+    World world(def);
+    world.step();
+    {
+      const auto cs = world.contacts();
+      const ContactView* c = find_contact(cs, 0, 1);
+      ASSERT_NE(c, nullptr);
+      EXPECT_TRUE(c->bonded);
+      EXPECT_NEAR(std::abs(c->m), mu_r * l * (c->fn + fa), 1e-9 * r * F_roll) << "at the rolling bound";
+      EXPECT_LT(world.disks()[1].w, 0.0) << "rolls clockwise over disk 0";
+    }
+    int broke_at = -1;
+    for (int k = 2; k < 20000 && broke_at < 0; ++k) {
+      if (world.step().bonds_broken > 0) broke_at = k;
+    }
+    EXPECT_GT(broke_at, 0) << "rolling moves the bonded point out of Omega";
+  }
+}
