@@ -12,7 +12,6 @@ struct World::Impl {
   WorldState s;
   // scratch, derived from s (never saved)
   std::vector<detail::Constraint> constraints;
-  std::vector<detail::Status> status;  // per constraint, last solve
   StepReport report;
   double top_wall_force_y = 0.0;  // N/m, last step
   bool neighbours_valid = false;  // false: rebuild before the next solve

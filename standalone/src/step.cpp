@@ -89,4 +89,29 @@ StepReport World::step() {
   return rep;
 }
 
+std::int64_t World::benchmark_sweeps(int sweeps) {
+  Impl& m = *impl_;
+  WorldState& s = m.s;
+  if (!m.neighbours_valid) {
+    detail::rebuild_contacts(s);
+    m.neighbours_valid = true;
+  }
+  const std::vector<SolverBody> saved = s.disks.solver;
+  detail::free_velocities(s);
+  detail::prepare(s, m.constraints);
+  detail::warm_start(m.constraints, s.disks.solver);
+  for (int k = 0; k < sweeps; ++k) detail::sweep(m.constraints, s.disks.solver);
+  s.disks.solver = saved;
+  return static_cast<std::int64_t>(sweeps) * static_cast<std::int64_t>(m.constraints.size());
+}
+
+std::size_t World::memory_bytes() const {
+  const Impl& m = *impl_;
+  const Disks& d = m.s.disks;
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return sizeof(Impl) + bytes(d.id) + bytes(d.x) + bytes(d.y) + bytes(d.theta) + bytes(d.r) +
+         bytes(d.flags) + bytes(d.solver) + bytes(d.loads) + bytes(m.s.contacts) +
+         bytes(m.constraints);
+}
+
 }  // namespace cemcd

@@ -102,6 +102,14 @@ class World {
   double top_wall_vy() const;            // m/s
   double top_wall_force_y() const;       // average force of the disks on the top wall over the last step, N/m (upward +)
 
+  // --- benchmarking hooks (no timing inside the core; the caller times) ---
+  // Prepares this step's constraints as step() would and runs exactly
+  // `sweeps` NLGS sweeps on them, leaving the state unchanged. Returns the
+  // number of contact updates done (sweeps x constraints).
+  std::int64_t benchmark_sweeps(int sweeps);
+  // Bytes held by the state and the solver scratch (vector capacities).
+  std::size_t memory_bytes() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,94 @@
+// The paper's protocol as stages (SPEC section 2): aggregation and
+// densification build a sample; confinement and shear test it. A stage is
+// begun once, then advanced one time step at a time until it reports done;
+// its progress is plain data (a checkpoint saves it with the world).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cemcd/world.hpp"
+
+namespace cemcd {
+
+// The contact parameters of the protocol (paper Table I and Sec. III A).
+struct ProtocolLaws {
+  ContactLaw construction{0.1, 30e3, 0.3, 0.0};  // all contacts during construction
+  ContactLaw initial{0.1, 30e3, 0.3, 0.0167};    // every contact at the start of the shear test
+  ContactLaw residual{0.0, 0.0, 0.3, 0.0};       // broken bonds and new contacts during the test
+  double stress_scale = 3000.0;  // h sigma_a of the initial law, Pa: normalizes sigma*, p*, q*
+  double d_mean = 0.01;          // mean diameter <d>, m (time-step rule, inertia number)
+};
+
+enum class StageKind : std::uint8_t { Aggregate, Densify, Confine, Shear };
+const char* stage_kind_name(StageKind k);
+
+struct StageSpec {
+  StageKind kind = StageKind::Aggregate;
+  double sigma_star = 0.0;   // sigma_wall / stress_scale (densify, confine, shear), dimensionless
+  double gamma_max = 2.5;    // shear: stop at this shear strain, dimensionless
+  double max_time = std::numeric_limits<double>::infinity();  // s of simulated time; then stop, flagged
+  double dt = 0.0;           // s; 0: the stage's rule (step_fraction <d> / v_ref)
+  double step_fraction = 0.0;  // displacement per step at v_ref / <d>; 0: the kind's default
+  // Aggregate: at rest once the kinetic energy is below ke_ratio times its
+  // value at the stage start.
+  double ke_ratio = 1e-3;    // dimensionless
+  // Densify / confine: equilibrium once, for window_steps consecutive steps,
+  // the disks (mass-weighted rms speed) and the wall move slower than
+  // speed_tol v_ref and the force
+  // of the disks on the wall matches sigma_wall * width within force_tol,
+  // with v_ref = sqrt(sigma_ref / rho), sigma_ref = max(|sigma_wall|, 0.01 scale).
+  double speed_tol = 1e-3;   // dimensionless
+  double force_tol = 1e-2;   // dimensionless
+  int window_steps = 50;
+  // Shear: v_wall = rate * sqrt(sigma_ref / rho) (paper: 0.01 sqrt(sigma/rho);
+  // for sigma_wall <= 0, sigma_ref = max(|sigma_wall|, 0.02 scale) keeps the
+  // rate of the sigma* = 0.02 test).
+  double rate = 0.01;        // dimensionless
+};
+
+// Default displacement per step / <d> at the stage's reference speed.
+double default_step_fraction(StageKind k);
+
+struct StageProgress {
+  StageKind kind = StageKind::Aggregate;
+  std::int64_t steps = 0;    // steps done in this stage
+  double time0 = 0.0;        // world time at the stage start, s
+  double dt = 0.0;           // s
+  double sigma_wall = 0.0;   // Pa
+  double v_ref = 0.0;        // m/s
+  double ke0 = 0.0;          // J/m (aggregate)
+  int calm_steps = 0;        // consecutive steps meeting the equilibrium criterion
+  bool done = false;
+  bool timed_out = false;    // stopped by max_time, not by its criterion
+  double height0 = 0.0;      // top wall height above the bottom wall at the stage start, m
+  double x_shift0 = 0.0;     // top wall x shift at the stage start, m
+  double v_wall = 0.0;       // m/s (shear)
+  int attached = 0;          // disks attached to the walls (shear)
+  std::vector<double> x_start;  // by disk id: unwrapped x at the shear start, m
+  std::vector<double> y_start;  // by disk id, m
+};
+
+// Whether the shear test's parameters were assigned (confine or shear did it).
+struct ProtocolState {
+  bool test_started = false;
+};
+
+// Applies the stage's setting to the world (laws, bond creation, wall
+// control, time step; at the first test stage, the initial law on every
+// contact; at the shear start, disks touching a wall are attached to it).
+StageProgress begin_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws,
+                          ProtocolState& protocol);
+
+// One time step and the stage's criterion; true once the stage is done.
+bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws,
+                   StageProgress& progress);
+
+// Shear strain of the stage so far: (x_shift - x_shift0) / height.
+double stage_gamma(const World& world, const StageProgress& progress);
+// Height of the top wall above the bottom wall, m.
+double wall_height(const World& world);
+
+}  // namespace cemcd

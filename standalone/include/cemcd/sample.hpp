@@ -1,0 +1,44 @@
+// Sample generation (paper Sec. III A 1; SPEC section 2, step 1).
+#pragma once
+
+#include <cstdint>
+
+#include "cemcd/types.hpp"
+
+namespace cemcd {
+
+struct SampleDef {
+  int n = 10000;               // number of disks
+  std::uint64_t seed = 1;      // random seed (same seed, same sample)
+  double d_mean = 0.01;        // mean diameter <d>, m
+  double d_min = 0.4;          // smallest diameter / <d>
+  double d_max = 1.6;          // largest diameter / <d>
+  double spacing = 1.6;        // grid spacing / <d>
+  double v_max = 0.01;         // largest initial speed, m/s
+};
+
+// Disks with diameters uniform in [d_min, d_max] <d>, placed at random on
+// the nodes of a ceil(sqrt n) x ceil(n / ceil(sqrt n)) square grid (sqrt(n) x
+// sqrt(n) for a square n) of the given spacing, in a box periodic in x (width
+// = grid width) between a bottom wall at y = 0 and a top wall at the grid
+// height; random velocities, magnitude uniform in [0, v_max], direction
+// uniform, less their mass-weighted mean (zero total momentum: in a periodic
+// box a net drift never dies out, and the aggregation would never come to
+// rest). Fills def.disks, periodic_width, bottom_wall, top_wall.
+void generate_sample(const SampleDef& sample, WorldDef& def);
+
+// A portable uniform draw in [0, 1) from a 64-bit generator state
+// (splitmix64): the same numbers on every platform and standard library.
+struct Random {
+  std::uint64_t state;
+  explicit Random(std::uint64_t seed) : state(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+};
+
+}  // namespace cemcd

@@ -1,0 +1,57 @@
+#include "cemcd/sample.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+namespace cemcd {
+
+void generate_sample(const SampleDef& sd, WorldDef& def) {
+  if (sd.n < 1) throw InputError("sample.n", "got " + std::to_string(sd.n) + ", expected at least 1 disk");
+  if (!(sd.d_mean > 0.0)) throw InputError("sample.d_mean", "expected a mean diameter > 0 m");
+  if (!(sd.d_min > 0.0) || !(sd.d_max >= sd.d_min))
+    throw InputError("sample.d_max", "expected 0 < d_min <= d_max (diameters / d_mean)");
+  if (!(sd.spacing >= sd.d_max))
+    throw InputError("sample.spacing", "expected a grid spacing >= d_max so that disks do not overlap");
+  if (!(sd.v_max >= 0.0)) throw InputError("sample.v_max", "expected a speed >= 0 m/s");
+  const int ncol = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(sd.n)) - 1e-9));
+  const int nrow = (sd.n + ncol - 1) / ncol;
+  const double a = sd.spacing * sd.d_mean;
+  Random rng(sd.seed);
+  // Random nodes: a Fisher-Yates shuffle of the node list, the first n kept.
+  std::vector<int> node(static_cast<std::size_t>(ncol) * nrow);
+  std::iota(node.begin(), node.end(), 0);
+  for (std::size_t k = node.size(); k > 1; --k) {
+    const std::size_t j = static_cast<std::size_t>(rng.next() % k);
+    std::swap(node[k - 1], node[j]);
+  }
+  def.periodic_width = ncol * a;
+  def.bottom_wall = 0.0;
+  def.top_wall = nrow * a;
+  def.disks.clear();
+  def.disks.reserve(static_cast<std::size_t>(sd.n));
+  double px = 0.0, py = 0.0, mass = 0.0;
+  for (int k = 0; k < sd.n; ++k) {
+    const int c = node[static_cast<std::size_t>(k)] % ncol, r = node[static_cast<std::size_t>(k)] / ncol;
+    DiskDef d;
+    d.x = (c + 0.5) * a;
+    d.y = (r + 0.5) * a;
+    const double diameter = sd.d_mean * (sd.d_min + (sd.d_max - sd.d_min) * rng.uniform());
+    d.r = 0.5 * diameter;
+    const double speed = sd.v_max * rng.uniform();
+    const double dir = 2.0 * M_PI * rng.uniform();
+    d.vx = speed * std::cos(dir);
+    d.vy = speed * std::sin(dir);
+    const double m = d.r * d.r;  // proportional to the mass
+    px += m * d.vx;
+    py += m * d.vy;
+    mass += m;
+    def.disks.push_back(d);
+  }
+  for (DiskDef& d : def.disks) {
+    d.vx -= px / mass;
+    d.vy -= py / mass;
+  }
+}
+
+}  // namespace cemcd
