@@ -1,0 +1,140 @@
+// `cemcd bench`: times whole steps and NLGS sweeps on a generated dense,
+// fully bonded packing (paper's initial law: h = 0.1, sigma_a = 30 kPa,
+// mu_s = 0.3, mu_r = 0.0167), confined by a stress-controlled top wall.
+//
+// The packing: a triangular lattice of spacing <d> = 0.01 m with 15 % of its
+// sites left empty at random and radii 0.5 <d> (1 - 0.002 u), so every
+// neighbour pair is within delta_c and bonded (a dense, disordered, fully
+// cemented sample that needs no simulation to build, at any N).
+#include "bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "cemcd/measure.hpp"
+#include "cemcd/world.hpp"
+
+namespace cemcd::cli {
+namespace {
+
+WorldDef bench_packing(long n, unsigned seed) {
+  const double a = 0.01;  // lattice spacing = mean diameter, m
+  const long sites = static_cast<long>(std::ceil(static_cast<double>(n) / 0.85));
+  const long ncol = std::max(8L, static_cast<long>(std::lround(std::sqrt(sites * std::sqrt(3.0) / 2.0))));
+  const long nrow = (sites + ncol - 1) / ncol;
+  const double dy = a * std::sqrt(3.0) / 2.0;
+  std::vector<long> site(static_cast<std::size_t>(ncol * nrow));
+  for (std::size_t k = 0; k < site.size(); ++k) site[k] = static_cast<long>(k);
+  std::mt19937_64 rng(seed);
+  std::shuffle(site.begin(), site.end(), rng);
+  site.resize(static_cast<std::size_t>(n));
+  std::sort(site.begin(), site.end());
+  WorldDef def;
+  def.periodic_width = ncol * a;
+  def.bottom_wall = 0.0;
+  def.top_wall = 0.5 * a + (nrow - 1) * dy + 0.5 * a;
+  def.bonded_law = ContactLaw{0.1, 30e3, 0.3, 0.0167};
+  def.unbonded_law = ContactLaw{0.0, 0.0, 0.3, 0.0};
+  def.kinetics.creation = BondCreation::Touching;
+  def.solver.dt = 1e-3;
+  def.solver.tol = 1e-4;
+  def.solver.tol_max = 1e-2;
+  def.solver.max_iter = 1000;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (long s : site) {
+    const long row = s / ncol, col = s % ncol;
+    DiskDef d;
+    d.x = (col + 0.5 * (row % 2)) * a;
+    d.y = 0.5 * a + row * dy;
+    d.r = 0.5 * a * (1.0 - 0.002 * u(rng));
+    def.disks.push_back(d);
+  }
+  return def;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+long peak_rss_bytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6)) * 1024;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_bench(const BenchOptions& o) {
+  if (o.disks < 16) {
+    std::fprintf(stderr, "cemcd: error: --disks: got %ld, expected at least 16\n", o.disks);
+    return 2;
+  }
+  if (o.steps < 1 || o.sweeps < 0) {
+    std::fprintf(stderr, "cemcd: error: --steps must be >= 1 and --sweeps >= 0\n");
+    return 2;
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  World world(bench_packing(o.disks, o.seed));
+  const double build_s = seconds_since(t0);
+  world.set_top_wall_stress(0.1 * 3000.0);  // sigma* = 0.1
+  world.step();                             // a first solve: realistic warm start from here
+
+  // Whole steps: detection + solve (to tolerance) + integration + bonds.
+  long iterations = 0;
+  t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < o.steps; ++k) iterations += world.step().iterations;
+  const double step_s = seconds_since(t0) / o.steps;
+
+  // The kernel: NLGS sweeps over the prepared constraint arrays.
+  const int sweeps = o.sweeps > 0 ? o.sweeps : 100;
+  t0 = std::chrono::steady_clock::now();
+  const std::int64_t updates = world.benchmark_sweeps(sweeps);
+  const double sweep_s = seconds_since(t0);
+  const double ns_per_update = updates > 0 ? 1e9 * sweep_s / static_cast<double>(updates) : 0.0;
+
+  const ContactCounts cc = count_contacts(world);
+  const int constraints = world.last_report().n_constraints;
+  const double n = static_cast<double>(world.n_disks());
+  nlohmann::ordered_json j;
+  j["disks"] = world.n_disks();
+  j["contacts"] = cc.contacts;
+  j["constraints"] = constraints;
+  j["bonded"] = cc.bonded;
+  j["sweeps"] = sweeps;
+  j["ns_per_contact_update"] = ns_per_update;
+  j["seconds"] = sweep_s;
+  j["steps"] = o.steps;
+  j["ms_per_step"] = 1e3 * step_s;
+  j["iterations_per_step"] = static_cast<double>(iterations) / o.steps;
+  j["ns_per_contact_update_in_steps"] =
+      iterations > 0 ? 1e9 * step_s * o.steps / (static_cast<double>(iterations) * constraints) : 0.0;
+  j["bytes_per_disk"] = static_cast<double>(world.memory_bytes()) / n;
+  j["peak_rss_bytes_per_disk"] = static_cast<double>(peak_rss_bytes()) / n;
+  j["build_seconds"] = build_s;
+  j["seed"] = o.seed;
+  if (o.json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    fmt::print("disks {}  contacts {}  constraints {}  bonded {}\n", world.n_disks(), cc.contacts,
+               constraints, cc.bonded);
+    fmt::print("kernel: {} sweeps, {:.2f} ns per contact update\n", sweeps, ns_per_update);
+    fmt::print("steps: {:.3f} ms per step, {:.1f} NLGS sweeps per step\n", 1e3 * step_s,
+               static_cast<double>(iterations) / o.steps);
+    fmt::print("memory: {:.0f} bytes per disk (state + scratch), peak RSS {:.0f} bytes per disk\n",
+               static_cast<double>(world.memory_bytes()) / n, static_cast<double>(peak_rss_bytes()) / n);
+  }
+  return 0;
+}
+
+}  // namespace cemcd::cli

@@ -1,0 +1,271 @@
+#include "case_file.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "cemcd/types.hpp"
+#include "keys.hpp"
+#include "overrides.hpp"
+
+namespace cemcd::cli {
+namespace {
+
+std::vector<std::string> names_of(const std::vector<const KeySpec*>& keys) {
+  std::vector<std::string> names;
+  for (const KeySpec* k : keys) names.push_back(k->key);
+  return names;
+}
+
+std::string quoted_list(const std::vector<std::string>& names) {
+  std::vector<std::string> q;
+  for (const auto& n : names) q.push_back("\"" + n + "\"");
+  return join(q);
+}
+
+std::string table_header(const TableSpec& t) {
+  return t.is_array ? "[[" + t.name + "]]" : "[" + t.name + "]";
+}
+
+// "the string \"abc\"", "the integer 3", ...: what a case gave.
+std::string describe(const toml::node& n) {
+  if (const auto* v = n.as_string()) return fmt::format("the string \"{}\"", v->get());
+  if (const auto* v = n.as_integer()) return fmt::format("the integer {}", v->get());
+  if (const auto* v = n.as_floating_point()) return fmt::format("the number {}", v->get());
+  if (const auto* v = n.as_boolean()) return fmt::format("the boolean {}", v->get() ? "true" : "false");
+  if (const auto* a = n.as_array()) return fmt::format("an array of {} element(s)", a->size());
+  if (n.is_table()) return "a table";
+  return "a date/time";
+}
+
+// What a key expects, e.g. "a number > 0 (s)", "one of \"touching\", \"never\"".
+std::string expectation(const KeySpec& k) {
+  std::string e;
+  switch (k.type) {
+    case ValueType::Number: e = "a number"; break;
+    case ValueType::Integer: e = "an integer"; break;
+    case ValueType::Boolean: e = "a boolean (true or false)"; break;
+    case ValueType::String: e = k.choices.empty() ? "a string" : "one of " + quoted_list(k.choices); break;
+    case ValueType::Vector2: e = "[x, y], an array of two numbers"; break;
+  }
+  if (const std::string r = k.range.text(); !r.empty()) e += " " + r;
+  if (k.unit != "-" && !k.unit.empty()) e += " (" + k.unit + ")";
+  return e;
+}
+
+class CaseReader {
+ public:
+  CaseReader(std::string source, const std::map<std::string, std::string>& origin)
+      : reg_(KeyRegistry::get()), source_(std::move(source)), origin_(origin) {
+    def_.source = source_;
+  }
+
+  CaseDef read(const toml::table& root) {
+    for (auto&& [k, node] : root) {
+      const std::string name(k.str());
+      const TableSpec* t = reg_.find_table(name);
+      if (!t) {
+        if (node.is_table() || node.is_array_of_tables())
+          throw InputError(name, fmt::format("unknown table [{}]{}; expected one of: {}", name, where(name, node),
+                                             all_tables()));
+        throw InputError(name, fmt::format("unknown top-level key{}; keys belong to a table: {}", where(name, node),
+                                           all_tables()));
+      }
+      if (t->is_array)
+        read_array(*t, node);
+      else if (const toml::table* tbl = node.as_table())
+        read_table(*t, *tbl, name, 0);
+      else
+        throw InputError(name, fmt::format("expected a table [{}], got {}{}", name, describe(node), where(name, node)));
+    }
+    check_whole();
+    return std::move(def_);
+  }
+
+ private:
+  std::string all_tables() const {
+    std::vector<std::string> names;
+    for (const auto& t : reg_.tables()) names.push_back(table_header(t));
+    return join(names);
+  }
+
+  // " (at FILE:LINE)" or " (from --set ...)".
+  std::string where(const std::string& path, const toml::node& node) const {
+    if (auto it = origin_.find(path); it != origin_.end()) return " (from " + it->second + ")";
+    const auto& src = node.source();
+    if (src.begin.line == 0) return "";
+    return fmt::format(" (at {}:{})", source_, src.begin.line);
+  }
+
+  void read_array(const TableSpec& t, const toml::node& node) {
+    const toml::array* elements = node.as_array();
+    if (!elements || (!elements->empty() && !node.is_array_of_tables()))
+      throw InputError(t.name, fmt::format("expected [[{}]] tables, got {}{}", t.name, describe(node),
+                                           where(t.name, node)));
+    if (t.name == "disk") def_.world.disks.resize(elements->size());
+    if (t.name == "stage") def_.stages.resize(elements->size());
+    for (std::size_t i = 0; i < elements->size(); ++i)
+      read_table(t, *(*elements)[i].as_table(), fmt::format("{}[{}]", t.name, i), i);
+  }
+
+  // The keys a table (or array element) accepts: for a stage, those of its kind.
+  std::vector<const KeySpec*> accepted_keys(const TableSpec& t, const toml::table& tbl,
+                                            const std::string& prefix, std::string& stage_kind) {
+    if (t.name != "stage") return reg_.keys_of(t.name);
+    const toml::node* kind_node = tbl.get("kind");
+    const KeySpec* kind_spec = reg_.find_key("stage", "kind");
+    const std::string path = prefix + ".kind";
+    if (!kind_node)
+      throw InputError(path, fmt::format("missing; expected {}", expectation(*kind_spec)));
+    const std::string* kind = kind_node->is_string() ? &kind_node->as_string()->get() : nullptr;
+    if (!kind || !reg_.find_stage_kind(*kind))
+      throw InputError(path, fmt::format("expected {}, got {}{}", expectation(*kind_spec), describe(*kind_node),
+                                         where(path, *kind_node)));
+    stage_kind = *kind;
+    return reg_.stage_keys_of(*kind);
+  }
+
+  void read_table(const TableSpec& t, const toml::table& tbl, const std::string& prefix, std::size_t index) {
+    std::string stage_kind;
+    const std::vector<const KeySpec*> accepted = accepted_keys(t, tbl, prefix, stage_kind);
+    std::set<std::string> seen;
+    for (auto&& [k, node] : tbl) {
+      const std::string key(k.str());
+      const std::string path = prefix + "." + key;
+      const KeySpec* spec = nullptr;
+      for (const KeySpec* a : accepted)
+        if (a->key == key) spec = a;
+      if (!spec) {
+        if (!stage_kind.empty() && reg_.find_key("stage", key))
+          throw InputError(path, fmt::format("not a key of a \"{}\" stage{}; it has: {}", stage_kind,
+                                             where(path, node), join(names_of(accepted))));
+        throw InputError(path, fmt::format("unknown key{}; {} has: {}", where(path, node), table_header(t),
+                                           join(names_of(accepted))));
+      }
+      const KeyValue value = convert(*spec, node, path);
+      try {
+        spec->set(def_, index, value);
+      } catch (const ValueRejected& e) {
+        throw InputError(path, fmt::format("expected {}, got {}{}", e.what(), describe(node), where(path, node)));
+      }
+      seen.insert(key);
+    }
+    for (const KeySpec* a : accepted)
+      if (a->required && !seen.count(a->key))
+        throw InputError(prefix + "." + a->key, fmt::format("missing{}; expected {}",
+                                                            t.is_array ? "" : " in " + table_header(t),
+                                                            expectation(*a)));
+  }
+
+  KeyValue convert(const KeySpec& spec, const toml::node& node, const std::string& path) const {
+    auto wrong = [&](const std::string& extra = "") {
+      return InputError(path, fmt::format("expected {}, got {}{}{}", expectation(spec), describe(node), extra,
+                                          where(path, node)));
+    };
+    auto number_of = [&](const toml::node& n, double& out) {
+      if (const auto* i = n.as_integer()) out = static_cast<double>(i->get());
+      else if (const auto* f = n.as_floating_point()) out = f->get();
+      else return false;
+      return std::isfinite(out);
+    };
+    auto in_range = [&](double v) {
+      if (!spec.range.contains(v)) throw wrong();
+    };
+    switch (spec.type) {
+      case ValueType::Number: {
+        double v = 0.0;
+        if (!number_of(node, v)) throw wrong();
+        in_range(v);
+        return v;
+      }
+      case ValueType::Integer: {
+        const auto* i = node.as_integer();
+        if (!i) throw wrong(node.is_floating_point() ? " (write an integer: no decimal point, no exponent)" : "");
+        in_range(static_cast<double>(i->get()));
+        return static_cast<std::int64_t>(i->get());
+      }
+      case ValueType::Boolean: {
+        const auto* b = node.as_boolean();
+        if (!b) throw wrong();
+        return b->get();
+      }
+      case ValueType::String: {
+        const auto* s = node.as_string();
+        if (!s) throw wrong();
+        if (!spec.choices.empty()) {
+          bool ok = false;
+          for (const auto& c : spec.choices) ok = ok || c == s->get();
+          if (!ok) throw wrong();
+        }
+        return std::string(s->get());
+      }
+      case ValueType::Vector2: {
+        const auto* a = node.as_array();
+        Vec2 v;
+        if (!a || a->size() != 2 || !number_of(*a->get(0), v.x) || !number_of(*a->get(1), v.y)) throw wrong();
+        return v;
+      }
+    }
+    throw wrong();
+  }
+
+  // Checks on the case as a whole (those on the world as a whole, e.g. the
+  // walls' order, overlaps, are the core's).
+  void check_whole() {
+    if (def_.world.disks.empty())
+      throw InputError("disk", "the case defines no disks; expected at least one [[disk]] table");
+    if (def_.stages.empty())
+      throw InputError("stage", "the case has no stage; expected at least one [[stage]] table "
+                                "(e.g. kind = \"steps\", steps = 100)");
+  }
+
+  const KeyRegistry& reg_;
+  std::string source_;
+  const std::map<std::string, std::string>& origin_;
+  CaseDef def_;
+};
+
+}  // namespace
+
+LoadedCase parse_case(std::string_view toml_text, const std::string& source_name,
+                      const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(toml_text, std::string_view(source_name));
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    throw InputError(fmt::format("{}:{}:{}", source_name, at.line, at.column),
+                     fmt::format("TOML syntax error: {}", e.description()));
+  }
+  std::map<std::string, std::string> origin;
+  for (const auto& text : overrides) apply_override(root, text, origin);
+
+  LoadedCase loaded;
+  loaded.def = CaseReader(source_name, origin).read(root);
+  std::ostringstream resolved;
+  resolved << toml::toml_formatter(root) << '\n';
+  loaded.resolved_toml = resolved.str();
+  return loaded;
+}
+
+LoadedCase load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw InputError(name, "is a directory; expected a case file (TOML)");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(name, fmt::format("cannot read the case file ({})", std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(name, "cannot read the case file (read error)");
+  return parse_case(text.str(), name, overrides);
+}
+
+}  // namespace cemcd::cli

@@ -1,0 +1,336 @@
+// The registry of case-file keys (see keys.hpp). Defaults are read from
+// default-constructed core structs, never repeated here as literals.
+#include "keys.hpp"
+
+#include <algorithm>
+#include <climits>
+
+#include <fmt/format.h>
+
+namespace cemcd::cli {
+namespace {
+
+// --- value accessors for setters (types are checked by the parser) ---
+double number(const KeyValue& v) { return std::get<double>(v); }
+bool boolean(const KeyValue& v) { return std::get<bool>(v); }
+const std::string& text(const KeyValue& v) { return std::get<std::string>(v); }
+Vec2 vector2(const KeyValue& v) { return std::get<Vec2>(v); }
+int small_integer(const KeyValue& v) {
+  const std::int64_t i = std::get<std::int64_t>(v);
+  if (i > INT_MAX) throw ValueRejected(fmt::format("an integer <= {}", INT_MAX));
+  return static_cast<int>(i);
+}
+std::int64_t integer(const KeyValue& v) { return std::get<std::int64_t>(v); }
+
+std::string show(double v) { return fmt::format("{}", v); }
+std::string show(int v) { return fmt::format("{}", v); }
+std::string show(bool v) { return v ? "true" : "false"; }
+std::string show(Vec2 v) { return fmt::format("[{}, {}]", v.x, v.y); }
+
+// --- [contact] bond ---
+const char* bond_name(BondCreation c) {
+  switch (c) {
+    case BondCreation::Never: return "never";
+    case BondCreation::Touching: return "touching";
+    case BondCreation::Always: return "always";
+  }
+  return "?";
+}
+BondCreation bond_from_name(const std::string& name) {
+  if (name == "never") return BondCreation::Never;
+  if (name == "always") return BondCreation::Always;
+  return BondCreation::Touching;  // "touching"; other names are refused by `choices`
+}
+
+// Which ContactLaw(s) of a case a law table writes: [contact] writes both the
+// bonded and the unbonded law of "steps" stages (an unbonded contact gets
+// f_a = 0 from the core whatever h and sigma_a). Future [initial] and
+// [residual] tables pass their own selector to add_law_keys().
+using LawSelector = std::vector<ContactLaw*> (*)(CaseDef&);
+std::vector<ContactLaw*> contact_laws(CaseDef& c) { return {&c.world.bonded_law, &c.world.unbonded_law}; }
+
+template <class F>
+KeySetter law_setter(LawSelector select, F f) {
+  return [select, f](CaseDef& c, std::size_t, const KeyValue& v) {
+    for (ContactLaw* law : select(c)) f(*law, v);
+  };
+}
+
+// The keys of the contact law (h, sigma_a, mu_s, mu_r) in `table`, with the
+// defaults of `defaults`.
+void add_law_keys(std::vector<KeySpec>& keys, const std::string& table, const ContactLaw& defaults,
+                  LawSelector select) {
+  using T = ValueType;
+  keys.push_back({table, "h", T::Number, "dimensionless", show(defaults.h), false, non_negative(), {}, {},
+                  "bond width / l (f_a = h l sigma_a)",
+                  law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.h = number(v); })});
+  keys.push_back({table, "sigma_a", T::Number, "Pa", show(defaults.sigma_a), false, non_negative(), {}, {},
+                  "tensile strength of the cement",
+                  law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.sigma_a = number(v); })});
+  keys.push_back({table, "mu_s", T::Number, "dimensionless", show(defaults.mu_s), false, non_negative(), {}, {},
+                  "sliding friction coefficient",
+                  law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.mu_s = number(v); })});
+  keys.push_back({table, "mu_r", T::Number, "dimensionless", show(defaults.mu_r), false, non_negative(), {}, {},
+                  "rolling friction coefficient (|M| <= mu_r l (f_n + f_a))",
+                  law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.mu_r = number(v); })});
+}
+
+// Element `index` of the disks; the parser creates them in file order.
+DiskDef& disk(CaseDef& c, std::size_t index) {
+  if (c.world.disks.size() <= index) c.world.disks.resize(index + 1);
+  return c.world.disks[index];
+}
+StageDef& stage(CaseDef& c, std::size_t index) {
+  if (c.stages.size() <= index) c.stages.resize(index + 1);
+  return c.stages[index];
+}
+
+std::vector<TableSpec> make_tables() {
+  return {
+      {"world", false, "the box: gravity, density, x-periodicity, walls, stress scale"},
+      {"contact", false, "contact law and bond kinetics of \"steps\" stages (bonded and unbonded contacts)"},
+      {"solver", false, "time step and NLGS settings"},
+      {"disk", true, "one disk; repeated; ids are 0, 1, 2 ... in file order"},
+      {"stage", true, "one stage; repeated; run in file order (at least one)"},
+      {"output", false, "what is written to series.csv"},
+  };
+}
+
+std::vector<StageKindSpec> make_stage_kinds() {
+  return {
+      {"steps", "run a fixed number of time steps with the [contact] law"},
+  };
+}
+
+std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
+  const WorldDef world{};
+  const ContactLaw law{};
+  const BondKinetics kinetics{};
+  const SolverSettings solver{};
+  const DiskDef disk_defaults{};
+  const CaseDef case_defaults{};
+  using T = ValueType;
+  std::vector<std::string> kind_names;
+  for (const auto& k : stage_kinds) kind_names.push_back(k.name);
+
+  std::vector<KeySpec> keys;
+  auto add = [&keys](KeySpec k) { keys.push_back(std::move(k)); };
+
+  // [world]
+  add({"world", "gravity", T::Vector2, "m/s^2", show(world.gravity), false, any_value(), {}, {},
+       "gravity acceleration [gx, gy]",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.gravity = vector2(v); }});
+  add({"world", "density", T::Number, "kg/m^3", show(world.density), false, positive(), {}, {},
+       "disk density (mass per unit thickness m = rho pi r^2)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.density = number(v); }});
+  add({"world", "periodic_width", T::Number, "m", "none", false, positive(), {}, {},
+       "periodic in x over [0, width); omit for no periodicity",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.periodic_width = number(v); }});
+  add({"world", "bottom_wall", T::Number, "m", "none", false, any_value(), {}, {},
+       "y of a fixed flat wall below the disks; omit for none",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.bottom_wall = number(v); }});
+  add({"world", "top_wall", T::Number, "m", "none", false, any_value(), {}, {},
+       "y of a flat wall above the disks (fixed unless a stage drives it); omit for none",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.top_wall = number(v); }});
+  add({"world", "top_wall_mass", T::Number, "kg/m", "rho*width*<d>", false, positive(), {}, {},
+       "mass of the top wall when stress-controlled (default: one layer of disks)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.top_wall_mass = number(v); }});
+  add({"world", "stress_scale", T::Number, "Pa", show(case_defaults.stress_scale_pa), false,
+       non_negative(), {}, {},
+       "scale of p*, q*, sigma* (default h*sigma_a of the paper's bonded law); 0: no p*, q*",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.stress_scale_pa = number(v); }});
+
+  // [contact]
+  add_law_keys(keys, "contact", law, contact_laws);
+  add({"contact", "delta_c", T::Number, "dimensionless", show(kinetics.delta_c), false, non_negative(),
+       {}, {}, "bond creation gap / l",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.kinetics.delta_c = number(v); }});
+  add({"contact", "omega", T::Number, "dimensionless", show(kinetics.omega), false, positive(),
+       {}, {}, "radius of the bond rupture zone / l",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.kinetics.omega = number(v); }});
+  add({"contact", "bond", T::String, "-", bond_name(kinetics.creation), false, any_value(),
+       {"touching", "always", "never"}, {},
+       "touching: pairs within delta_c at the start are bonded; always: also new ones; never",
+       [](CaseDef& c, std::size_t, const KeyValue& v) {
+         c.world.kinetics.creation = bond_from_name(text(v));
+       }});
+
+  // [solver]
+  add({"solver", "dt", T::Number, "s", show(solver.dt), false, positive(), {}, {}, "time step",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.dt = number(v); }});
+  add({"solver", "tol", T::Number, "dimensionless", show(solver.tol), false, positive(), {}, {},
+       "NLGS convergence: quadratic mean of impulse changes / mean impulse",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.tol = number(v); }});
+  add({"solver", "tol_max", T::Number, "dimensionless", show(solver.tol_max), false, positive(), {}, {},
+       "NLGS convergence: largest impulse change / mean impulse",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.tol_max = number(v); }});
+  add({"solver", "max_iter", T::Integer, "sweeps", show(solver.max_iter), false, at_least(1), {}, {},
+       "NLGS sweeps per step at most (reaching it is reported)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.max_iter = small_integer(v); }});
+  add({"solver", "check_every", T::Integer, "sweeps", show(solver.check_every), false, at_least(1), {},
+       {}, "NLGS sweeps between two convergence checks",
+       [](CaseDef& c, std::size_t, const KeyValue& v) {
+         c.world.solver.check_every = small_integer(v);
+       }});
+  add({"solver", "verlet_margin", T::Number, "dimensionless", show(solver.verlet_margin), false,
+       positive(), {}, {}, "neighbour-list margin / smallest diameter",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.verlet_margin = number(v); }});
+
+  // [[disk]]
+  add({"disk", "x", T::Number, "m", "required", true, any_value(), {}, {}, "centre, x",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).x = number(v); }});
+  add({"disk", "y", T::Number, "m", "required", true, any_value(), {}, {}, "centre, y",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).y = number(v); }});
+  add({"disk", "r", T::Number, "m", "required", true, positive(), {}, {}, "radius",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).r = number(v); }});
+  add({"disk", "theta", T::Number, "rad", show(disk_defaults.theta), false, any_value(), {}, {},
+       "angle (counterclockwise)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).theta = number(v); }});
+  add({"disk", "vx", T::Number, "m/s", show(disk_defaults.vx), false, any_value(), {}, {},
+       "initial velocity, x",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).vx = number(v); }});
+  add({"disk", "vy", T::Number, "m/s", show(disk_defaults.vy), false, any_value(), {}, {},
+       "initial velocity, y",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).vy = number(v); }});
+  add({"disk", "w", T::Number, "rad/s", show(disk_defaults.w), false, any_value(), {}, {},
+       "initial angular velocity (counterclockwise)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).w = number(v); }});
+  add({"disk", "fixed", T::Boolean, "-", show(disk_defaults.fixed), false, any_value(), {}, {},
+       "true: the disk never moves",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).fixed = boolean(v); }});
+  add({"disk", "fx", T::Number, "N/m", show(disk_defaults.fx), false, any_value(), {}, {},
+       "constant external force, x",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).fx = number(v); }});
+  add({"disk", "fy", T::Number, "N/m", show(disk_defaults.fy), false, any_value(), {}, {},
+       "constant external force, y",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).fy = number(v); }});
+  add({"disk", "torque", T::Number, "N", show(disk_defaults.torque), false, any_value(), {}, {},
+       "constant external torque (counterclockwise)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).torque = number(v); }});
+
+  // [[stage]]
+  add({"stage", "kind", T::String, "-", "required", true, any_value(), kind_names, {},
+       "what the stage does (see the stage kinds below)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).kind = text(v); }});
+  add({"stage", "steps", T::Integer, "steps", "required", true, non_negative(), {}, {"steps"},
+       "number of time steps to run",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).steps = integer(v); }});
+
+  // [output]
+  add({"output", "every", T::Integer, "steps", "1", false, at_least(1), {}, {},
+       "a series.csv row every this many steps of a stage, and at each stage's end",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.every_steps = integer(v); }});
+  return keys;
+}
+
+std::string short_type_name(const KeySpec& k) {
+  switch (k.type) {
+    case ValueType::Number: return "number";
+    case ValueType::Integer: return "integer";
+    case ValueType::Boolean: return "boolean";
+    case ValueType::String: return "string";
+    case ValueType::Vector2: return "[x, y]";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::string Range::text() const {
+  if (!min) return "";
+  return fmt::format("{} {}", exclusive ? ">" : ">=", *min);
+}
+
+std::string type_name(ValueType type) {
+  switch (type) {
+    case ValueType::Number: return "number";
+    case ValueType::Integer: return "integer";
+    case ValueType::Boolean: return "boolean";
+    case ValueType::String: return "string";
+    case ValueType::Vector2: return "[x, y] of two numbers";
+  }
+  return "?";
+}
+
+std::string join(const std::vector<std::string>& names, std::string_view separator) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) out += separator;
+    out += names[i];
+  }
+  return out;
+}
+
+KeyRegistry::KeyRegistry(std::vector<TableSpec> tables, std::vector<KeySpec> keys,
+                         std::vector<StageKindSpec> stage_kinds)
+    : tables_(std::move(tables)), keys_(std::move(keys)), stage_kinds_(std::move(stage_kinds)) {}
+
+const KeyRegistry& KeyRegistry::get() {
+  static const KeyRegistry registry = [] {
+    auto kinds = make_stage_kinds();
+    auto keys = make_keys(kinds);
+    return KeyRegistry(make_tables(), std::move(keys), std::move(kinds));
+  }();
+  return registry;
+}
+
+const TableSpec* KeyRegistry::find_table(std::string_view name) const {
+  for (const auto& t : tables_)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+const KeySpec* KeyRegistry::find_key(std::string_view table, std::string_view key) const {
+  for (const auto& k : keys_)
+    if (k.table == table && k.key == key) return &k;
+  return nullptr;
+}
+
+const StageKindSpec* KeyRegistry::find_stage_kind(std::string_view name) const {
+  for (const auto& s : stage_kinds_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+std::vector<const KeySpec*> KeyRegistry::keys_of(std::string_view table) const {
+  std::vector<const KeySpec*> out;
+  for (const auto& k : keys_)
+    if (k.table == table) out.push_back(&k);
+  return out;
+}
+
+std::vector<const KeySpec*> KeyRegistry::stage_keys_of(std::string_view kind) const {
+  std::vector<const KeySpec*> out;
+  for (const auto& k : keys_) {
+    if (k.table != "stage") continue;
+    if (k.stage_kinds.empty() ||
+        std::find(k.stage_kinds.begin(), k.stage_kinds.end(), kind) != k.stage_kinds.end())
+      out.push_back(&k);
+  }
+  return out;
+}
+
+std::string KeyRegistry::help_text() const {
+  std::string out =
+      "Case-file keys (TOML; SI units; an integer is accepted for a number):\n"
+      "  key              type     unit           default        meaning\n";
+  for (const auto& t : tables_) {
+    out += fmt::format("\n{}  {}\n", t.is_array ? "[[" + t.name + "]]" : "[" + t.name + "]", t.meaning);
+    for (const KeySpec* k : keys_of(t.name)) {
+      std::string meaning = k->meaning;
+      if (const std::string r = k->range.text(); !r.empty()) meaning += " (" + r + ")";
+      if (!k->choices.empty()) meaning += " (one of: " + join(k->choices, " | ") + ")";
+      if (!k->stage_kinds.empty()) meaning += " [kinds: " + join(k->stage_kinds) + "]";
+      out += fmt::format("  {:<16} {:<8} {:<14} {:<14} {}\n", k->key, short_type_name(*k), k->unit,
+                         k->default_text, meaning);
+    }
+  }
+  out += "\nStage kinds (stage.kind):\n";
+  for (const auto& s : stage_kinds_) out += fmt::format("  {:<16} {}\n", s.name, s.meaning);
+  out +=
+      "\nOverride any key with --set table.key=value (value in TOML syntax; a bare word is\n"
+      "taken as a string), an element of [[disk]] or [[stage]] with --set disk.3.r=0.004.\n";
+  return out;
+}
+
+}  // namespace cemcd::cli

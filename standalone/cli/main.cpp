@@ -1,0 +1,103 @@
+// The `cemcd` program: command line only (CLI11). Subcommands:
+//   cemcd run CASE.toml --out DIR [--set table.key=value ...]
+//   cemcd bench --disks N [--sweeps K] [--steps S] [--seed X] [--json]
+// Exit status: 0 done; 2 bad input (one line on stderr, nothing written);
+// 1 failure while running (I/O).
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "bench.hpp"
+#include "case_file.hpp"
+#include "cemcd/types.hpp"
+#include "keys.hpp"
+#include "run_case.hpp"
+
+namespace {
+
+// Bad input is reported on exactly one line.
+void print_error(const std::string& what) {
+  std::string line = what;
+  for (char& c : line)
+    if (c == '\n' || c == '\r') c = ' ';
+  std::cerr << "cemcd: error: " << line << '\n';
+}
+
+int run_command(const std::string& case_path, const std::string& out_dir, const std::vector<std::string>& sets) {
+  using namespace cemcd::cli;
+  try {
+    const LoadedCase loaded = load_case(case_path, sets);
+    const RunResult result = run_case(loaded, out_dir, std::cerr);
+    const RunSummary& s = result.summary;
+    if (s.unconverged_steps > 0)
+      std::cerr << "cemcd: warning: " << s.unconverged_steps << " of " << s.steps
+                << " steps reached solver.max_iter without converging (see summary.json)\n";
+    if (result.wall_clock_s >= 2.0)
+      std::cerr << "cemcd: done: " << s.steps << " steps in " << result.wall_clock_s
+                << " s (wall clock); results in " << out_dir << '\n';
+    return 0;
+  } catch (const cemcd::InputError& e) {
+    print_error(e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    print_error(e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string keys = cemcd::cli::KeyRegistry::get().help_text();
+  CLI::App app{"cemcd: non-smooth contact dynamics of cemented 2D granular materials", "cemcd"};
+  app.set_version_flag("--version", std::string("cemcd ") + CEMCD_VERSION);
+  app.require_subcommand(1);
+  app.footer("\n" + keys + "\nSee 'cemcd run --help' and 'cemcd bench --help'.");
+
+  // --- cemcd run ---
+  std::string case_path, out_dir;
+  std::vector<std::string> sets;
+  CLI::App* run = app.add_subcommand("run", "run a case file and write its results into a folder");
+  run->add_option("CASE", case_path, "case file (TOML)")->required();
+  run->add_option("--out", out_dir, "output folder (created if missing)")->required();
+  run->add_option("--set", sets, "override a key: table.key=value or disk.INDEX.key=value (repeatable)")
+      ->allow_extra_args(false);
+  run->footer(
+      "\nWrites DIR/bodies.csv, contacts.csv, series.csv, summary.json (and case_resolved.toml, the case as\n"
+      "run). Exit status: 0 done; 2 bad input (one line on stderr, DIR untouched); 1 failure while running.\n\n" +
+      keys);
+
+  // --- cemcd bench (implemented in bench.cpp) ---
+  cemcd::cli::BenchOptions bench_options;
+  CLI::App* bench = app.add_subcommand("bench", "time NLGS steps on a generated sample");
+  bench->add_option("--disks", bench_options.disks, "number of disks")->required();
+  bench->add_option("--sweeps", bench_options.sweeps, "NLGS sweeps per step (0: solve to tolerance)");
+  bench->add_option("--steps", bench_options.steps, "time steps timed");
+  bench->add_option("--seed", bench_options.seed, "sample seed");
+  bench->add_flag("--json", bench_options.json, "print the result as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    print_error(e.what());
+    return 2;
+  }
+
+  if (*run) return run_command(case_path, out_dir, sets);
+  if (*bench) {
+    // ---- bench: the lead's run_bench (bench.cpp) ----
+    try {
+      return cemcd::cli::run_bench(bench_options);
+    } catch (const cemcd::InputError& e) {
+      print_error(e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      print_error(e.what());
+      return 1;
+    }
+  }
+  return 2;
+}

@@ -1,0 +1,88 @@
+// The files a run writes into its output folder (SPEC 4): bodies.csv,
+// contacts.csv, series.csv, summary.json (and case_resolved.toml, the case as
+// run). Numbers are printed in the shortest form that reads back to the same
+// double; nothing depends on the wall clock, so the same case gives the same
+// bytes. Each file is written under a temporary name and renamed into place
+// once complete: a reader never sees a half-written final file.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cemcd/world.hpp"
+#include "observe.hpp"
+
+namespace cemcd::cli {
+
+// A file written to "NAME.tmp" next to its final path; commit() renames it
+// into place. Destroyed without commit(), the temporary is removed.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path final_path);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  std::ostream& stream() { return out_; }
+  // Writes the data out and renames; throws std::runtime_error on failure.
+  void finish();   // flush and close (the data is complete), no rename yet
+  void commit();   // finish() if needed, then rename into place
+  const std::filesystem::path& final_path() const { return final_; }
+
+ private:
+  std::filesystem::path final_, temp_;
+  std::ofstream out_;
+  bool finished_ = false, committed_ = false;
+};
+
+// The header lines (SPEC 4; series.csv adds its extra columns after SPEC's).
+extern const char* const kBodiesHeader;
+extern const char* const kContactsHeader;
+extern const char* const kSeriesHeader;
+
+void write_bodies_csv(std::ostream& out, const World& world);
+void write_contacts_csv(std::ostream& out, const World& world);
+
+// series.csv, one row per call to write(); empty cells for undefined values.
+class SeriesWriter {
+ public:
+  explicit SeriesWriter(const std::filesystem::path& dir);
+  void write(const Observation& o, const std::string& stage_kind);
+  std::int64_t rows() const { return rows_; }
+  AtomicFile& file() { return file_; }
+
+ private:
+  AtomicFile file_;
+  std::int64_t rows_ = 0;
+};
+
+struct StageSummary {
+  std::string kind;
+  std::int64_t steps = 0;       // steps the stage ran
+  std::int64_t end_step = 0;    // world step index at its end
+  double end_time_s = 0.0;
+};
+
+// What summary.json records (every value with its unit, or "dimensionless").
+struct RunSummary {
+  std::int64_t steps = 0;
+  double time_s = 0.0;
+  double dt_s = 0.0;
+  std::size_t disks = 0;
+  double stress_scale_pa = 0.0;
+  Observation final_state;                 // the state at the end
+  std::int64_t bonds_at_start = 0;         // bonded contacts when the world was built
+  std::int64_t unconverged_steps = 0;      // steps that reached max_iter
+  int max_iterations = 0;                  // largest NLGS sweeps of one step
+  double mean_iterations = 0.0;
+  std::int64_t series_rows = 0;
+  std::vector<StageSummary> stages;
+};
+
+void write_summary_json(std::ostream& out, const RunSummary& summary);
+
+}  // namespace cemcd::cli

@@ -1,0 +1,137 @@
+// The case-file reader in process: defaults equal the core's, the one
+// [contact] law serves both laws, overrides, messages naming value and range.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "case_file.hpp"
+#include "cemcd/types.hpp"
+#include "keys.hpp"
+#include "run_case.hpp"
+
+namespace cemcd::test {
+namespace {
+using cli::parse_case;
+
+const std::string kMinimal = "[[disk]]\nx = 0\ny = 0\nr = 0.005\n[[stage]]\nkind = \"steps\"\nsteps = 1\n";
+
+void expect_same_law(const ContactLaw& a, const ContactLaw& b) {
+  EXPECT_EQ(a.h, b.h);
+  EXPECT_EQ(a.sigma_a, b.sigma_a);
+  EXPECT_EQ(a.mu_s, b.mu_s);
+  EXPECT_EQ(a.mu_r, b.mu_r);
+}
+
+TEST(cli_case_file, DefaultsAreTheCoreDefaults) {
+  const cli::CaseDef c = parse_case(kMinimal, "minimal").def;
+  const WorldDef w{};
+  EXPECT_EQ(c.world.gravity.x, w.gravity.x);
+  EXPECT_EQ(c.world.gravity.y, w.gravity.y);
+  EXPECT_EQ(c.world.density, w.density);
+  EXPECT_FALSE(c.world.periodic_width);
+  EXPECT_FALSE(c.world.bottom_wall);
+  EXPECT_FALSE(c.world.top_wall);
+  EXPECT_FALSE(c.world.top_wall_mass);
+  expect_same_law(c.world.bonded_law, ContactLaw{});
+  expect_same_law(c.world.unbonded_law, ContactLaw{});
+  EXPECT_EQ(c.world.kinetics.delta_c, BondKinetics{}.delta_c);
+  EXPECT_EQ(c.world.kinetics.omega, BondKinetics{}.omega);
+  EXPECT_EQ(c.world.kinetics.creation, BondKinetics{}.creation);
+  const SolverSettings s{};
+  EXPECT_EQ(c.world.solver.dt, s.dt);
+  EXPECT_EQ(c.world.solver.tol, s.tol);
+  EXPECT_EQ(c.world.solver.tol_max, s.tol_max);
+  EXPECT_EQ(c.world.solver.max_iter, s.max_iter);
+  EXPECT_EQ(c.world.solver.check_every, s.check_every);
+  EXPECT_EQ(c.world.solver.verlet_margin, s.verlet_margin);
+  EXPECT_DOUBLE_EQ(c.stress_scale_pa, 3000.0);  // h * sigma_a of the paper's bonded law
+  ASSERT_EQ(c.world.disks.size(), 1u);
+  EXPECT_EQ(c.world.disks[0].vx, DiskDef{}.vx);
+  EXPECT_EQ(c.world.disks[0].fixed, DiskDef{}.fixed);
+  ASSERT_EQ(c.stages.size(), 1u);
+  EXPECT_EQ(c.stages[0].kind, "steps");
+  EXPECT_FALSE(c.output.every_steps);
+}
+
+TEST(cli_case_file, ContactTableSetsBothLaws) {
+  const cli::CaseDef c =
+      parse_case("[contact]\nh = 0\nsigma_a = 0\nmu_s = 0.5\nmu_r = 0\nbond = \"never\"\n" + kMinimal, "c").def;
+  expect_same_law(c.world.bonded_law, c.world.unbonded_law);
+  EXPECT_EQ(c.world.bonded_law.mu_s, 0.5);
+  EXPECT_EQ(c.world.bonded_law.h, 0.0);
+  EXPECT_EQ(c.world.kinetics.creation, BondCreation::Never);
+  EXPECT_DOUBLE_EQ(c.stress_scale_pa, 3000.0);  // not the case's own h * sigma_a
+}
+
+TEST(cli_case_file, IntegerIsAcceptedForANumber) {
+  const cli::CaseDef c = parse_case("[solver]\ndt = 1\n[world]\ngravity = [0, -10]\n" + kMinimal, "c").def;
+  EXPECT_EQ(c.world.solver.dt, 1.0);
+  EXPECT_EQ(c.world.gravity.y, -10.0);
+}
+
+TEST(cli_case_file, Overrides) {
+  const std::string text = kMinimal + "[[disk]]\nx = 1\ny = 0\nr = 0.005\n";
+  const cli::CaseDef c = parse_case(text, "c",
+                                    {"disk.1.r=0.004", "stage.0.steps=7", "contact.bond=never",
+                                     "world.gravity=[0, -9.81]", "solver.dt=1e-5", "solver.dt=2e-5",
+                                     "contact.bond=\"always\"", "world.periodic_width = 0.1"})
+                             .def;
+  EXPECT_EQ(c.world.disks[1].r, 0.004);
+  EXPECT_EQ(c.world.disks[0].r, 0.005);
+  EXPECT_EQ(c.stages[0].steps, 7);
+  EXPECT_EQ(c.world.kinetics.creation, BondCreation::Always);  // the later override wins
+  EXPECT_EQ(c.world.gravity.y, -9.81);
+  EXPECT_EQ(c.world.solver.dt, 2e-5);
+  EXPECT_EQ(*c.world.periodic_width, 0.1);
+}
+
+TEST(cli_case_file, OverrideRecordedInResolvedCase) {
+  const auto loaded = parse_case(kMinimal, "c", {"solver.max_iter=77"});
+  EXPECT_NE(loaded.resolved_toml.find("max_iter = 77"), std::string::npos) << loaded.resolved_toml;
+}
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_case(text, "case.toml", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(cli_case_file, MessagesSayWhatWasGivenAndExpected) {
+  const std::string dt = error_of("[solver]\ndt = -1\n" + kMinimal);
+  EXPECT_NE(dt.find("solver.dt"), std::string::npos) << dt;
+  EXPECT_NE(dt.find("-1"), std::string::npos) << dt;
+  EXPECT_NE(dt.find("> 0"), std::string::npos) << dt;
+  EXPECT_NE(dt.find("case.toml:2"), std::string::npos) << dt;
+
+  const std::string set = error_of(kMinimal, {"solver.dt=-1"});
+  EXPECT_NE(set.find("--set solver.dt=-1"), std::string::npos) << set;
+
+  const std::string key = error_of("[contact]\nmus = 1\n" + kMinimal);
+  EXPECT_NE(key.find("mu_s"), std::string::npos) << key;  // lists the known keys
+
+  const std::string kind = error_of(kMinimal + "[[stage]]\nkind = \"steps\"\nsteps = 1\nsigma_star = 1\n");
+  EXPECT_NE(kind.find("stage[1].sigma_star"), std::string::npos) << kind;
+}
+
+TEST(cli_case_file, EveryStageKindHasARunner) {
+  for (const auto& k : cli::KeyRegistry::get().stage_kinds())
+    EXPECT_TRUE(cli::stage_runners().count(k.name)) << k.name;
+  for (const auto& [name, kind] : cli::stage_runners())
+    EXPECT_TRUE(cli::KeyRegistry::get().find_stage_kind(name)) << name;
+}
+
+TEST(cli_case_file, EveryKeyHasUnitMeaningAndSetter) {
+  for (const auto& k : cli::KeyRegistry::get().keys()) {
+    EXPECT_TRUE(cli::KeyRegistry::get().find_table(k.table)) << k.table;
+    EXPECT_FALSE(k.unit.empty()) << k.key;
+    EXPECT_FALSE(k.meaning.empty()) << k.key;
+    EXPECT_FALSE(k.default_text.empty()) << k.key;
+    EXPECT_TRUE(static_cast<bool>(k.set)) << k.key;
+  }
+}
+
+}  // namespace
+}  // namespace cemcd::test
