@@ -10,7 +10,7 @@ namespace {
 struct Frame {
   double ox = 0.0, oy = 0.0;  // origin, m (unwrapped x)
   double c = 1.0, s = 0.0;    // cos, sin of the body's angle
-  Vec2 to_world(const double p[2]) const { return {ox + c * p[0] - s * p[1], oy + s * p[0] + c * p[1]}; }
+  Vec2 to_world(const float p[2]) const { return {ox + c * p[0] - s * p[1], oy + s * p[0] + c * p[1]}; }
   Vec2 to_body(Vec2 w) const {
     const double dx = w.x - ox, dy = w.y - oy;
     return {c * dx + s * dy, -s * dx + c * dy};
@@ -53,10 +53,10 @@ void anchor_bond(const WorldState& s, Contact& c) {
   }
   const Vec2 in_b = fb.to_body(pb);
   const Vec2 in_a = fa.to_body(pb);
-  c.point_b[0] = in_b.x;
-  c.point_b[1] = in_b.y;
-  c.ref_a[0] = in_a.x;
-  c.ref_a[1] = in_a.y;
+  c.point_b[0] = static_cast<float>(in_b.x);
+  c.point_b[1] = static_cast<float>(in_b.y);
+  c.ref_a[0] = static_cast<float>(in_a.x);
+  c.ref_a[1] = static_cast<float>(in_a.y);
 }
 
 double bond_displacement(const WorldState& s, const Contact& c) {

@@ -1,7 +1,8 @@
 // The plain-data contact constraint the NLGS works on: rebuilt every step by
 // prepare() from the persistent contacts, never touching disk objects.
 //
-// Local frame of a contact between solver bodies a (side i) and b (side j):
+// Local frame of a contact between solver bodies a (side i) and b (side j),
+// lever arms ra = A.r, rb = B.r:
 // n points from i to j, t = perp(n). Local velocities (opening positive):
 //   u_n = (v_b - v_a).n
 //   u_t = (v_b - v_a).t - w_b rb - w_a ra          (sliding of j on i)
@@ -18,19 +19,22 @@
 
 namespace cemcd::detail {
 
+// 112 bytes. The lever arms come with the bodies (SolverBody::r). The inverse
+// of the sticking block is precomputed in single precision: it only has to be
+// a good preconditioner, since the accepted impulses satisfy u' = 0 exactly at
+// the fixed point whatever its rounding (and every slide/roll case is solved
+// on the exact block). Thresholds and the gap bias stay double: in single
+// precision they would break exact sticking and exact touching.
 struct Constraint {
   std::int32_t a = 0, b = 0;  // solver body indices (disks, then bottom wall, top wall)
   std::int32_t contact = 0;   // index of the persistent contact (for storing impulses)
-  std::int32_t rolling = 0;   // 1: rolling resistance active (mur > 0): 3x3 block; 0: 2x2 (n, t)
+  float k[6] = {0, 0, 0, 0, 0, 0};  // inverse sticking block: nn, nt, nr, tt, tr, rr
+  std::int32_t pad = 0;
   double nx = 0.0, ny = 0.0;  // unit normal i -> j
-  double ra = 0.0, rb = 0.0;  // lever arms (disk radii; 0 for a wall), m
-  // Inverse of the sticking block (3x3, or the (n,t) 2x2 with the r entries 0).
-  double k_nn = 0.0, k_nt = 0.0, k_nr = 0.0, k_tt = 0.0, k_tr = 0.0, k_rr = 0.0;
-  double bias = 0.0;     // added to u_n: gap/dt unbonded (predicted gap), min(gap,0)/dt bonded, m/s
-  double fa = 0.0;       // tensile impulse threshold f_a dt (0 unless bonded), N s/m
-  double mu = 0.0;       // sliding friction coefficient
-  double mur = 0.0;      // rolling threshold length mu_r * l, m
-  double inv_l = 0.0;    // 1/l, 1/m: makes P_r comparable with P_n, P_t in the convergence norms
+  double mu = 0.0;            // sliding friction coefficient
+  double mur = 0.0;           // rolling threshold length mu_r * l, m (0: no rolling resistance)
+  double bias = 0.0;          // added to u_n: gap/dt unbonded (predicted gap), min(gap,0)/dt bonded, m/s
+  double fa = 0.0;            // tensile impulse threshold f_a dt (0 unless bonded), N s/m
   double p[3] = {0.0, 0.0, 0.0};  // accumulated impulses (n, t, r)
 };
 

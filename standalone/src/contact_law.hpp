@@ -38,33 +38,35 @@ inline LocalW delassus(const SolverBody& A, const SolverBody& B, double nx, doub
   return W;
 }
 
-// Inverse of the sticking block, stored in the constraint: 3x3 when rolling
-// resistance is active, else the (n, t) 2x2. A zero pivot (a contact between
-// two immovable bodies) gives a zero inverse: the contact then does nothing.
-inline void invert_block(const LocalW& W, bool rolling, Constraint& c) {
-  c.k_nn = c.k_nt = c.k_nr = c.k_tt = c.k_tr = c.k_rr = 0.0;
+// Inverse K of the sticking block by cofactors: 3x3, or the (n, t) 2x2 when
+// rolling is free (r entries 0). A zero pivot (a contact between two
+// immovable bodies) gives K = 0: the contact then does nothing.
+inline void invert_block(const LocalW& W, bool rolling, float k[6]) {
+  double K[6] = {0, 0, 0, 0, 0, 0};  // nn, nt, nr, tt, tr, rr
   if (rolling) {
-    // [[nn nt 0][nt tt tr][0 tr rr]]^-1 by cofactors.
     const double c00 = W.tt * W.rr - W.tr * W.tr;
     const double c01 = -(W.nt * W.rr);
     const double c02 = W.nt * W.tr;
     const double det = W.nn * c00 + W.nt * c01;
-    if (!(std::abs(det) > 0.0)) return;
-    const double id = 1.0 / det;
-    c.k_nn = c00 * id;
-    c.k_nt = c01 * id;
-    c.k_nr = c02 * id;
-    c.k_tt = (W.nn * W.rr) * id;
-    c.k_tr = -(W.nn * W.tr) * id;
-    c.k_rr = (W.nn * W.tt - W.nt * W.nt) * id;
+    if (std::abs(det) > 0.0) {
+      const double id = 1.0 / det;
+      K[0] = c00 * id;
+      K[1] = c01 * id;
+      K[2] = c02 * id;
+      K[3] = W.nn * W.rr * id;
+      K[4] = -(W.nn * W.tr) * id;
+      K[5] = (W.nn * W.tt - W.nt * W.nt) * id;
+    }
   } else {
     const double det = W.nn * W.tt - W.nt * W.nt;
-    if (!(std::abs(det) > 0.0)) return;
-    const double id = 1.0 / det;
-    c.k_nn = W.tt * id;
-    c.k_nt = -W.nt * id;
-    c.k_tt = W.nn * id;
+    if (std::abs(det) > 0.0) {
+      const double id = 1.0 / det;
+      K[0] = W.tt * id;
+      K[1] = -W.nt * id;
+      K[3] = W.nn * id;
+    }
   }
+  for (int q = 0; q < 6; ++q) k[q] = static_cast<float>(K[q]);
 }
 
 namespace law {

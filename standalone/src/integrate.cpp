@@ -11,6 +11,7 @@ void update_inverse_masses(WorldState& s) {
   d.solver.resize(n + 2);
   for (std::size_t k = 0; k < n; ++k) {
     SolverBody& b = d.solver[k];
+    b.r = d.r[k];
     if (d.flags[k] & (kFixed | kOnBottomWall | kOnTopWall)) {
       b.imx = b.imy = b.iI = 0.0;
       if (d.flags[k] & kFixed) b.vx = b.vy = b.w = 0.0;
@@ -21,10 +22,11 @@ void update_inverse_masses(WorldState& s) {
     b.iI = 2.0 / (m * d.r[k] * d.r[k]);  // I = m r^2 / 2
   }
   SolverBody& bottom = d.solver[n];
-  bottom = SolverBody{};  // immovable
+  bottom = SolverBody{};  // immovable, lever arm 0
   SolverBody& top = d.solver[n + 1];
   top.imx = 0.0;  // horizontal motion imposed
   top.iI = 0.0;
+  top.r = 0.0;
   top.imy = (s.top.present && s.top.mode == WallMode::Stress && s.top.mass > 0.0) ? 1.0 / s.top.mass : 0.0;
 }
 

@@ -20,7 +20,7 @@ struct LocalVelocity {
 
 inline LocalVelocity local_velocity(const Constraint& c, const SolverBody& A, const SolverBody& B) {
   const double dvx = B.vx - A.vx, dvy = B.vy - A.vy;
-  return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * c.rb - A.w * c.ra,
+  return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * B.r - A.w * A.r,
           A.w - B.w};
 }
 
@@ -29,19 +29,21 @@ inline Status local_solve(const Constraint& c, const SolverBody& A, const Solver
                           double p_new[3]) {
   const LocalVelocity u = local_velocity(c, A, B);
   // Sticking trial with the precomputed inverse: u' = 0.
-  p_new[0] = c.p[0] - (c.k_nn * u.un + c.k_nt * u.ut + c.k_nr * u.wr);
-  p_new[1] = c.p[1] - (c.k_nt * u.un + c.k_tt * u.ut + c.k_tr * u.wr);
-  p_new[2] = c.p[2] - (c.k_nr * u.un + c.k_tr * u.ut + c.k_rr * u.wr);
+  const float* k = c.k;
+  p_new[0] = c.p[0] - (k[0] * u.un + k[1] * u.ut + k[2] * u.wr);
+  p_new[1] = c.p[1] - (k[1] * u.un + k[3] * u.ut + k[4] * u.wr);
+  p_new[2] = c.p[2] - (k[2] * u.un + k[4] * u.ut + k[5] * u.wr);
   const double S = p_new[0] + c.fa;
   if (S >= 0.0 && std::abs(p_new[1]) <= c.mu * S && std::abs(p_new[2]) <= c.mur * S) {
     return Status::Stick;
   }
-  // Otherwise the exact case analysis on the full block.
-  const LocalW W = delassus(A, B, c.nx, c.ny, c.ra, c.rb);
+  // Otherwise the exact case analysis on the exact block.
+  const bool rolling = c.mur > 0.0;
+  const LocalW W = delassus(A, B, c.nx, c.ny, A.r, B.r);
   const double q[3] = {u.un - (W.nn * c.p[0] + W.nt * c.p[1]),
                        u.ut - (W.nt * c.p[0] + W.tt * c.p[1] + W.tr * c.p[2]),
                        u.wr - (W.tr * c.p[1] + W.rr * c.p[2])};
-  return solve_local_exact(W, q, c.fa, c.mu, c.mur, c.rolling != 0, p_new);
+  return solve_local_exact(W, q, c.fa, c.mu, c.mur, rolling, p_new);
 }
 
 inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBody& A,
@@ -50,10 +52,10 @@ inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBo
   const double iy = dn * c.ny + dt * c.nx;
   A.vx -= A.imx * ix;
   A.vy -= A.imy * iy;
-  A.w += A.iI * (dr - c.ra * dt);
+  A.w += A.iI * (dr - A.r * dt);
   B.vx += B.imx * ix;
   B.vy += B.imy * iy;
-  B.w -= B.iI * (dr + c.rb * dt);
+  B.w -= B.iI * (dr + B.r * dt);
 }
 
 }  // namespace
@@ -84,20 +86,16 @@ void prepare(const WorldState& s, std::vector<Constraint>& out) {
       c.contact = static_cast<std::int32_t>(idx);
       c.nx = g.nx;
       c.ny = g.ny;
-      c.ra = g.ri;
-      c.rb = g.rj;
       c.fa = ct.bonded ? law.tensile_threshold(g.l) * dt : 0.0;
       c.mu = law.mu_s;
       c.mur = law.mu_r * g.l;
-      c.rolling = c.mur > 0.0 ? 1 : 0;
-      c.inv_l = 1.0 / g.l;
       // Unbonded: predicted gap (apart at the end of the step => no force).
       // Bonded: the cement holds the present gap; only an overlap is corrected.
       c.bias = (ct.bonded ? std::min(g.gap, 0.0) : g.gap) / dt;
-      invert_block(delassus(A, B, c.nx, c.ny, c.ra, c.rb), c.rolling != 0, c);
+      invert_block(delassus(A, B, c.nx, c.ny, A.r, B.r), c.mur > 0.0, c.k);
       c.p[0] = ct.impulse[0];
       c.p[1] = ct.impulse[1];
-      c.p[2] = c.rolling ? ct.impulse[2] : 0.0;
+      c.p[2] = c.mur > 0.0 ? ct.impulse[2] : 0.0;
       out.push_back(c);
     }
   }
@@ -126,10 +124,15 @@ Residual check(const std::vector<Constraint>& cs, const std::vector<SolverBody>&
   std::size_t n_loaded = 0;
   for (const Constraint& c : cs) {
     double p[3];
-    const Status st = local_solve(c, bodies[c.a], bodies[c.b], p);
-    const double dn = p[0] - c.p[0], dt = p[1] - c.p[1], dr = (p[2] - c.p[2]) * c.inv_l;
+    const SolverBody& A = bodies[c.a];
+    const SolverBody& B = bodies[c.b];
+    const Status st = local_solve(c, A, B, p);
+    // P_r / l compares with P_n, P_t (l: mean diameter; a wall has r = 0).
+    const double l = A.r > 0.0 && B.r > 0.0 ? A.r + B.r : 2.0 * std::max(A.r, B.r);
+    const double inv_l = l > 0.0 ? 1.0 / l : 0.0;
+    const double dn = p[0] - c.p[0], dt = p[1] - c.p[1], dr = (p[2] - c.p[2]) * inv_l;
     const double dp2 = dn * dn + dt * dt + dr * dr;
-    const double pr = c.p[2] * c.inv_l;
+    const double pr = c.p[2] * inv_l;
     const double pn = std::sqrt(c.p[0] * c.p[0] + c.p[1] * c.p[1] + pr * pr);
     sum_dp2 += dp2;
     max_dp2 = std::max(max_dp2, dp2);

@@ -20,7 +20,7 @@ double default_step_fraction(StageKind k) {
     case StageKind::Aggregate: return 0.01;
     case StageKind::Densify: return 0.05;
     case StageKind::Confine: return 0.05;
-    case StageKind::Shear: return 0.005;
+    case StageKind::Shear: return 0.001;
   }
   return 0.01;
 }

@@ -77,17 +77,22 @@ TEST(ContactLaw, InverseBlockSolvesSticking) {
   A.imx = A.imy = 2.0;
   A.iI = 3e4;
   B.imx = 0.0;
-  B.imy = 1.5;
+  B.imy = 1.5;  // a stress-controlled wall: anisotropic, so W_nt != 0
   const LocalW W = delassus(A, B, 0.6, 0.8, 0.005, 0.0);
-  Constraint c;
-  invert_block(W, true, c);
-  // K W = identity on the 3x3 block
   const double Wm[3][3] = {{W.nn, W.nt, 0}, {W.nt, W.tt, W.tr}, {0, W.tr, W.rr}};
-  const double K[3][3] = {{c.k_nn, c.k_nt, c.k_nr}, {c.k_nt, c.k_tt, c.k_tr}, {c.k_nr, c.k_tr, c.k_rr}};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      double s = 0;
-      for (int k = 0; k < 3; ++k) s += K[i][k] * Wm[k][j];
-      EXPECT_NEAR(s, i == j ? 1.0 : 0.0, 1e-12);
+  for (bool rolling : {true, false}) {
+    float k[6];
+    invert_block(W, rolling, k);
+    const double K[3][3] = {{k[0], k[1], k[2]}, {k[1], k[3], k[4]}, {k[2], k[4], k[5]}};
+    const int n = rolling ? 3 : 2;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        double s = 0;
+        for (int q = 0; q < n; ++q) s += K[i][q] * Wm[q][j];
+        EXPECT_NEAR(s, i == j ? 1.0 : 0.0, 1e-5) << "single-precision inverse";
+      }
+    if (!rolling) {
+      EXPECT_EQ(k[2] + k[4] + k[5], 0.0f);
     }
+  }
 }

@@ -18,6 +18,7 @@ struct SolverBody {
   double w = 0.0;               // rad/s
   double imx = 0.0, imy = 0.0;  // inverse mass per axis, m/kg
   double iI = 0.0;              // inverse moment of inertia, 1/(kg m)
+  double r = 0.0;               // lever arm of its contacts: the disk's radius (0 for a wall), m
 };
 
 // Disk flags.
@@ -72,8 +73,10 @@ struct Contact {
   // frame, and where it was then in A's body frame. The bond breaks once that
   // point is more than Omega from there, in A's frame. A wall's frame
   // translates with it (x_shift, y).
-  double point_b[2] = {0.0, 0.0};  // m
-  double ref_a[2] = {0.0, 0.0};    // m
+  // Single precision is ample: Omega l ~ 5e-5 m against a resolution of
+  // ~5e-10 m at a radius of 5e-3 m.
+  float point_b[2] = {0.0f, 0.0f};  // m
+  float ref_a[2] = {0.0f, 0.0f};    // m
   // Accumulated impulses of the last step: normal (compression positive),
   // tangential (on j along t = perp(n)), rolling (couple on i; -couple on j).
   double impulse[3] = {0.0, 0.0, 0.0};  // N s/m, N s/m, N s

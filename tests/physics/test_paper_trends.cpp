@@ -1,0 +1,192 @@
+// The paper's qualitative claims at small scale (a few hundred disks): one
+// cemented sample and one cohesionless reference are built once with the
+// protocol (aggregation, densification at sigma* = 0.01), then sheared at
+// several sigma*. Thresholds are loose on purpose (small samples scatter)
+// but each can fail: they encode the direction of every trend.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "cemcd/analysis.hpp"
+#include "cemcd/measure.hpp"
+#include "cemcd/protocol.hpp"
+#include "cemcd/sample.hpp"
+
+using namespace cemcd;
+
+namespace {
+
+constexpr int kDisks = 144;  // 12 x 12 grid
+constexpr double kScale = 3000.0;  // h sigma_a of the initial law, Pa
+
+struct Built {
+  WorldState state;
+  ProtocolState protocol;
+  double void_ratio = 0.0;
+};
+
+ProtocolLaws cemented_laws() { return ProtocolLaws{}; }
+
+ProtocolLaws cohesionless_laws() {
+  ProtocolLaws laws;
+  laws.construction = ContactLaw{0.0, 0.0, 0.3, 0.0};
+  laws.initial = ContactLaw{0.0, 0.0, 0.3, 0.0};
+  laws.residual = ContactLaw{0.0, 0.0, 0.3, 0.0};
+  return laws;  // stress_scale stays 3 kPa, as in the paper's reference curves
+}
+
+void run_stage(World& w, const StageSpec& spec, const ProtocolLaws& laws, ProtocolState& ps) {
+  StageProgress p = begin_stage(w, spec, laws, ps);
+  while (!advance_stage(w, spec, laws, p)) {
+  }
+}
+
+Built build(const ProtocolLaws& laws, std::uint64_t seed) {
+  WorldDef def;
+  SampleDef sd;
+  sd.n = kDisks;
+  sd.seed = seed;
+  generate_sample(sd, def);
+  def.solver.tol = 1e-4;
+  def.solver.tol_max = 1e-2;
+  def.solver.max_iter = 1000;
+  World w(def);
+  ProtocolState ps;
+  StageSpec agg;
+  agg.kind = StageKind::Aggregate;
+  agg.max_time = 300.0;
+  run_stage(w, agg, laws, ps);
+  StageSpec den;
+  den.kind = StageKind::Densify;
+  den.sigma_star = 0.01;
+  den.max_time = 100.0;
+  run_stage(w, den, laws, ps);
+  Built b;
+  b.state = w.state();
+  b.protocol = ps;
+  b.void_ratio = void_ratio(*sample_volume(w), solid_area(w));
+  return b;
+}
+
+struct ShearTest {
+  std::vector<ShearSample> history;
+  std::vector<double> kappa;      // whole-sample bonded fraction per row
+  double p_star_confined = 0.0, q_star_confined = 0.0;
+};
+
+// Confinement then shear of a copy of the built sample.
+ShearTest shear(const Built& b, const ProtocolLaws& laws, double sigma_star, double gamma_max) {
+  World w{WorldState(b.state)};
+  ProtocolState ps = b.protocol;
+  StageSpec conf;
+  conf.kind = StageKind::Confine;
+  conf.sigma_star = sigma_star;
+  conf.max_time = 50.0;
+  run_stage(w, conf, laws, ps);
+  ShearTest t;
+  {
+    const Principal pr = principal(stress_tensor(w, *sample_volume(w)));
+    t.p_star_confined = p_star(pr, kScale);
+    t.q_star_confined = q_star(pr, kScale);
+  }
+  StageSpec sh;
+  sh.kind = StageKind::Shear;
+  sh.sigma_star = sigma_star;
+  sh.gamma_max = gamma_max;
+  StageProgress p = begin_stage(w, sh, laws, ps);
+  double next = 0.0;
+  while (!advance_stage(w, sh, laws, p)) {
+    const double g = stage_gamma(w, p);
+    if (g < next) continue;
+    next += 0.005;
+    const Principal pr = principal(stress_tensor(w, *sample_volume(w)));
+    const double eyy = -(wall_height(w) - p.height0) / p.height0;  // compression positive
+    t.history.push_back({g, eyy, std::sqrt(eyy * eyy + g * g), p_star(pr, kScale), q_star(pr, kScale)});
+    t.kappa.push_back(count_contacts(w).kappa);
+  }
+  return t;
+}
+
+class PaperTrends : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    cemented_ = std::make_unique<Built>(build(cemented_laws(), 1));
+    reference_ = std::make_unique<Built>(build(cohesionless_laws(), 1));
+  }
+  static void TearDownTestSuite() {
+    cemented_.reset();
+    reference_.reset();
+  }
+  static std::unique_ptr<Built> cemented_, reference_;
+};
+std::unique_ptr<Built> PaperTrends::cemented_, PaperTrends::reference_;
+
+double mean_of(const std::vector<ShearSample>& h, double ShearSample::*f, double from) {
+  double s = 0.0;
+  int n = 0;
+  for (const ShearSample& r : h)
+    if (r.gamma >= from) {
+      s += r.*f;
+      ++n;
+    }
+  return n ? s / n : NAN;
+}
+
+}  // namespace
+
+TEST_F(PaperTrends, CementedSampleIsLooserThanTheCohesionlessReference) {
+  // Fig. 8: at the same sigma*, cohesion keeps the packing much looser.
+  EXPECT_GT(cemented_->void_ratio, reference_->void_ratio + 0.1)
+      << "cemented e = " << cemented_->void_ratio << ", cohesionless e = " << reference_->void_ratio;
+  EXPECT_LT(reference_->void_ratio, 0.35) << "a cohesionless packing of disks is dense";
+}
+
+TEST_F(PaperTrends, RigidPlasticPeakThenSofteningWithNearlyConstantMeanStress) {
+  const ShearTest t = shear(*cemented_, cemented_laws(), 0.02, 0.3);
+  ASSERT_GT(t.history.size(), 20u);
+  const YieldPoint y = find_yield(t.history);
+  ASSERT_TRUE(y.found);
+  // q* rises to its peak with almost no strain (rigid-plastic) ...
+  EXPECT_LT(y.eps_q, 0.05) << "peak q* = " << y.q_star << " at eps_q = " << y.eps_q;
+  // ... then softens.
+  const double q_late = mean_of(t.history, &ShearSample::q_star, 0.2);
+  EXPECT_LT(q_late, 0.85 * y.q_star) << "late q* = " << q_late << ", peak " << y.q_star;
+  // p* stays nearly constant (simple shear under constant sigma_wall).
+  double lo = 1e9, hi = -1e9;
+  for (const ShearSample& r : t.history) {
+    if (r.gamma < 0.02) continue;
+    lo = std::min(lo, r.p_star);
+    hi = std::max(hi, r.p_star);
+  }
+  const double p_mean = mean_of(t.history, &ShearSample::p_star, 0.02);
+  EXPECT_LT(hi - lo, 0.8 * p_mean) << "p* between " << lo << " and " << hi;
+  EXPECT_NEAR(p_mean, 0.02, 0.015) << "p* of the order of sigma*";
+  // The bonds break as the sample is sheared: kappa decreases.
+  EXPECT_LT(t.kappa.back(), t.kappa.front() - 0.05);
+  EXPECT_LT(t.kappa.back(), 0.95);
+}
+
+TEST_F(PaperTrends, DilationAtLowStressContractionAtHighStress) {
+  // Fig. 11c: dilation at sigma* = 0 (and below), contraction at 0.2.
+  const ShearTest low = shear(*cemented_, cemented_laws(), 0.0, 0.1);
+  const ShearTest high = shear(*cemented_, cemented_laws(), 0.2, 0.1);
+  ASSERT_FALSE(low.history.empty());
+  ASSERT_FALSE(high.history.empty());
+  const double ep_low = low.history.back().eps_p, ep_high = high.history.back().eps_p;
+  EXPECT_LT(ep_low, 0.0) << "eps_p at sigma* = 0 (compression positive): " << ep_low;
+  EXPECT_GT(ep_high, 0.0) << "eps_p at sigma* = 0.2: " << ep_high;
+  // K0 (Fig. 10): after confinement, p* grows with sigma*.
+  EXPECT_GT(high.p_star_confined, low.p_star_confined + 0.05);
+}
+
+TEST_F(PaperTrends, CohesionlessSteadyStateFrictionIsPlausible) {
+  // The reference material's steady-state q*/p* (sin of the friction angle):
+  // disks with mu_s = 0.3 in 2D give about 0.3-0.45 in the literature.
+  const ShearTest t = shear(*reference_, cohesionless_laws(), 0.1, 0.6);
+  const SteadyState ss = steady_state(t.history, 0.3);
+  ASSERT_TRUE(ss.found);
+  EXPECT_GT(ss.ratio, 0.2) << "q*/p* = " << ss.ratio;
+  EXPECT_LT(ss.ratio, 0.6) << "q*/p* = " << ss.ratio;
+}
