@@ -105,12 +105,24 @@ void warm_start(const std::vector<Constraint>& cs, std::vector<SolverBody>& bodi
   for (const Constraint& c : cs) apply(c, c.p[0], c.p[1], c.p[2], bodies[c.a], bodies[c.b]);
 }
 
-void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies) {
+void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies, double relax) {
   for (Constraint& c : cs) {
     SolverBody& A = bodies[c.a];
     SolverBody& B = bodies[c.b];
     double p[3];
     local_solve(c, A, B, p);
+    if (relax != 1.0) {
+      // Over-relaxation, projected back into the shifted cone. The fixed
+      // point (dP = 0) is the same; the check pass measures the exact one.
+      for (int q = 0; q < 3; ++q) p[q] = c.p[q] + relax * (p[q] - c.p[q]);
+      double S = p[0] + c.fa;
+      if (S < 0.0) {
+        S = 0.0;
+        p[0] = -c.fa;
+      }
+      p[1] = std::clamp(p[1], -c.mu * S, c.mu * S);
+      p[2] = std::clamp(p[2], -c.mur * S, c.mur * S);
+    }
     apply(c, p[0] - c.p[0], p[1] - c.p[1], p[2] - c.p[2], A, B);
     c.p[0] = p[0];
     c.p[1] = p[1];

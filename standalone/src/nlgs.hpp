@@ -19,8 +19,10 @@ void prepare(const WorldState& s, std::vector<Constraint>& out);
 void warm_start(const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies);
 
 // One Gauss-Seidel pass: each contact's local problem solved exactly against
-// the current velocities; only the change of its accumulated impulse is applied.
-void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies);
+// the current velocities; only the change of its accumulated impulse is
+// applied, scaled by the relaxation factor (1: plain NLGS; 1 < relax < 2:
+// successive over-relaxation, projected back into the admissible set).
+void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies, double relax = 1.0);
 
 // Convergence, measured without changing anything: the change each contact's
 // local solve would make now, relative to the mean impulse (LMGC90 QM/MAX).

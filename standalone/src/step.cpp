@@ -50,7 +50,7 @@ StepReport World::step() {
     rep.converged = true;
   }
   while (!rep.converged && rep.iterations < st.max_iter) {
-    detail::sweep(m.constraints, s.disks.solver);
+    detail::sweep(m.constraints, s.disks.solver, st.relax);
     ++rep.iterations;
     if (rep.iterations == 1 || rep.iterations % st.check_every == 0 ||
         rep.iterations == st.max_iter) {
@@ -100,7 +100,7 @@ std::int64_t World::benchmark_sweeps(int sweeps) {
   detail::free_velocities(s);
   detail::prepare(s, m.constraints);
   detail::warm_start(m.constraints, s.disks.solver);
-  for (int k = 0; k < sweeps; ++k) detail::sweep(m.constraints, s.disks.solver);
+  for (int k = 0; k < sweeps; ++k) detail::sweep(m.constraints, s.disks.solver, s.solver.relax);
   s.disks.solver = saved;
   return static_cast<std::int64_t>(sweeps) * static_cast<std::int64_t>(m.constraints.size());
 }

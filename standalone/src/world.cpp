@@ -63,6 +63,8 @@ void check_definition(const WorldDef& def) {
           "got " + num(s.tol_max) + ", expected a tolerance > 0");
   require(s.max_iter >= 1, "solver.max_iter", "got " + std::to_string(s.max_iter) + ", expected >= 1");
   require(s.check_every >= 1, "solver.check_every", "got " + std::to_string(s.check_every) + ", expected >= 1");
+  require(std::isfinite(s.relax) && s.relax > 0.0 && s.relax < 2.0, "solver.relax",
+          "got " + num(s.relax) + ", expected an over-relaxation factor in (0, 2)");
   require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
           "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
 

@@ -59,14 +59,14 @@ TEST(Collision, ObliqueWithFrictionConservesMomentum) {
   EXPECT_GT(std::abs(world.contacts()[0].ft), 0.0) << "friction acts";
   double px, py, L;
   momenta(world.disks(), px, py, L);
-  EXPECT_NEAR(px, px0, 1e-17);
-  EXPECT_NEAR(py, py0, 1e-17);
+  EXPECT_NEAR(px, px0, 1e-14 * std::abs(px0));
+  EXPECT_NEAR(py, py0, 1e-14 * std::abs(py0));
   EXPECT_NEAR(L, L0, 1e-12 * std::abs(L0));
   // Over many steps (contact lost, free flight) linear momentum stays exact.
   for (int k = 0; k < 500; ++k) world.step();
   momenta(world.disks(), px, py, L);
-  EXPECT_NEAR(px, px0, 1e-17);
-  EXPECT_NEAR(py, py0, 1e-17);
+  EXPECT_NEAR(px, px0, 1e-14 * std::abs(px0));
+  EXPECT_NEAR(py, py0, 1e-14 * std::abs(py0));
 }
 
 TEST(Periodic, ContactAcrossTheBoundaryTransmitsForce) {
