@@ -37,6 +37,21 @@ inline Status local_solve(const Constraint& c, const SolverBody& A, const Solver
   if (S >= 0.0 && std::abs(p_new[1]) <= c.mu * S && std::abs(p_new[2]) <= c.mur * S) {
     return Status::Stick;
   }
+  if (S < 0.0) {
+    // Likely open (a gap that stays open, or a bond at full tension): with
+    // P = (-f_a dt, 0, 0) the normal velocity at the end of the step is
+    // u_n - W_nn (P_n + f_a dt) - W_nt P_t; open if it does not close.
+    const double tx = -c.ny, ty = c.nx;
+    const double mx = A.imx + B.imx, my = A.imy + B.imy;
+    const double wnn = mx * c.nx * c.nx + my * c.ny * c.ny;
+    const double wnt = mx * c.nx * tx + my * c.ny * ty;
+    if (u.un - wnn * (c.p[0] + c.fa) - wnt * c.p[1] >= 0.0) {
+      p_new[0] = -c.fa;
+      p_new[1] = 0.0;
+      p_new[2] = 0.0;
+      return Status::Open;
+    }
+  }
   // Otherwise the exact case analysis on the exact block.
   const bool rolling = c.mur > 0.0;
   const LocalW W = delassus(A, B, c.nx, c.ny, A.r, B.r);
@@ -110,10 +125,12 @@ void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies, double 
     SolverBody& A = bodies[c.a];
     SolverBody& B = bodies[c.b];
     double p[3];
-    local_solve(c, A, B, p);
-    if (relax != 1.0) {
-      // Over-relaxation, projected back into the shifted cone. The fixed
-      // point (dP = 0) is the same; the check pass measures the exact one.
+    const Status st = local_solve(c, A, B, p);
+    if (relax != 1.0 && st == Status::Stick) {
+      // Over-relaxation of sticking updates, projected back into the
+      // shifted cone. The fixed point (dP = 0) is the same; the check pass
+      // measures the exact one. (Relaxing sliding updates too makes more
+      // contacts miss the fast sticking path, for no gain in sweeps.)
       for (int q = 0; q < 3; ++q) p[q] = c.p[q] + relax * (p[q] - c.p[q]);
       double S = p[0] + c.fa;
       if (S < 0.0) {
