@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "cemcd/protocol.hpp"
+#include "cemcd/sample.hpp"
 #include "cemcd/types.hpp"
 
 namespace cemcd::cli {
@@ -15,25 +17,50 @@ namespace cemcd::cli {
 // One [[stage]] of a case. `kind` selects the runner (run_case.cpp); each kind
 // reads only the fields the key registry lists for it.
 struct StageDef {
-  std::string kind;          // "steps" (more kinds: see keys.cpp)
+  std::string kind;          // "steps", "aggregate", "densify", "confine", "shear"
   std::int64_t steps = 0;    // kind "steps": number of time steps to run
+  // The protocol kinds: the core's stage settings (kind set from `kind` when
+  // the case is checked; the criteria keys write their fields, the defaults
+  // are StageSpec's).
+  StageSpec spec;
 };
+
+// True for the paper's protocol kinds (aggregate, densify, confine, shear).
+bool is_protocol_kind(const std::string& kind);
+// The core's kind of a protocol kind name; throws std::logic_error otherwise.
+StageKind protocol_kind(const std::string& kind);
 
 // [output]
 struct OutputDef {
   // A series.csv row every this many steps of a stage (and always at a stage's
-  // end). Empty: each stage kind's default (1 for "steps").
+  // end). Empty: each stage kind's default (1 for "steps", 100 for aggregate,
+  // densify, confine; shear: every 0.005 of gamma).
   std::optional<std::int64_t> every_steps;
+  // Layer height of profile.csv and of the band, m. Empty: <d>.
+  std::optional<double> layer_height_m;
+  // checkpoint.bin every this many steps (world step index), and at each
+  // stage's end; 0: no checkpoint at all.
+  std::int64_t checkpoint_every = 2000;
+  // VTK frames (vtk/*.vtp) every this many steps (world step index); 0: only
+  // at the end of each stage.
+  std::int64_t vtk_every = 0;
 };
 
 struct CaseDef {
   std::string source;   // where the case came from (file path), for messages
-  WorldDef world;       // handed to cemcd::World as is
+  WorldDef world;       // handed to cemcd::World as is ([sample] fills its disks and box)
+  // [sample]: a generated sample instead of [[disk]] (generate_sample).
+  std::optional<SampleDef> sample;
+  // [construction], [initial], [residual]: the protocol's laws. Their
+  // stress_scale and d_mean are set from stress_scale_pa and the disks when
+  // the case is checked.
+  ProtocolLaws laws;
   // Scale of p*, q* and sigma*, Pa. Default: h * sigma_a of the paper's
-  // bonded law (ContactLaw{}: 0.1 * 30 kPa = 3 kPa) whatever the case's own
-  // [contact] law, so a cohesionless case is normalised like the cemented
-  // ones (SPEC 3). 0: p*, q* are undefined (written empty).
-  double stress_scale_pa = ContactLaw{}.h * ContactLaw{}.sigma_a;
+  // initial law (ProtocolLaws{}: 0.1 * 30 kPa = 3 kPa) whatever the case's own
+  // laws, so a cohesionless case is normalised like the cemented ones
+  // (SPEC 3). 0: p*, q* are undefined (written empty; not allowed with
+  // protocol stages).
+  double stress_scale_pa = ProtocolLaws{}.stress_scale;
   std::vector<StageDef> stages;
   OutputDef output;
 };

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include "cemcd/sample.hpp"
 #include "cemcd/types.hpp"
 #include "keys.hpp"
 #include "overrides.hpp"
@@ -78,6 +79,7 @@ class CaseReader {
         throw InputError(name, fmt::format("unknown top-level key{}; keys belong to a table: {}", where(name, node),
                                            all_tables()));
       }
+      if (t->name == "sample" && !def_.sample) def_.sample.emplace();  // [sample] given, even empty
       if (t->is_array)
         read_array(*t, node);
       else if (const toml::table* tbl = node.as_table())
@@ -85,7 +87,7 @@ class CaseReader {
       else
         throw InputError(name, fmt::format("expected a table [{}], got {}{}", name, describe(node), where(name, node)));
     }
-    check_whole();
+    check_whole(root);
     return std::move(def_);
   }
 
@@ -217,13 +219,50 @@ class CaseReader {
   }
 
   // Checks on the case as a whole (those on the world as a whole, e.g. the
-  // walls' order, overlaps, are the core's).
-  void check_whole() {
+  // walls' order, overlaps, are the core's), then the derived settings: the
+  // generated sample, the stages' core kinds, the protocol's scales.
+  void check_whole(const toml::table& root) {
+    if (def_.sample) {
+      if (!def_.world.disks.empty())
+        throw InputError("sample", "the case has both [sample] and [[disk]] tables; a case holds one of them");
+      // The sample defines the box (generate_sample): the walls and width of [world] would be overwritten.
+      if (const toml::table* world = root["world"].as_table())
+        for (const char* key : {"periodic_width", "bottom_wall", "top_wall"})
+          if (world->contains(key))
+            throw InputError(std::string("world.") + key,
+                             "not allowed with [sample]: the sample defines the box (width = grid width, walls "
+                             "at y = 0 and at the grid height)");
+      generate_sample(*def_.sample, def_.world);  // throws InputError naming sample.KEY
+    }
     if (def_.world.disks.empty())
-      throw InputError("disk", "the case defines no disks; expected at least one [[disk]] table");
+      throw InputError("disk", "the case defines no disks; expected at least one [[disk]] table or a [sample]");
     if (def_.stages.empty())
       throw InputError("stage", "the case has no stage; expected at least one [[stage]] table "
                                 "(e.g. kind = \"steps\", steps = 100)");
+    bool protocol = false;
+    for (std::size_t i = 0; i < def_.stages.size(); ++i) {
+      StageDef& st = def_.stages[i];
+      if (!is_protocol_kind(st.kind)) continue;
+      protocol = true;
+      st.spec.kind = protocol_kind(st.kind);
+      const WorldDef& w = def_.world;
+      if (!w.periodic_width || !w.bottom_wall || !w.top_wall)
+        throw InputError(fmt::format("stage[{}].kind", i),
+                         fmt::format("stage kind \"{}\" needs a periodic box with two walls: a [sample], or "
+                                     "world.periodic_width, bottom_wall and top_wall",
+                                     st.kind));
+    }
+    if (protocol && !(def_.stress_scale_pa > 0.0))
+      throw InputError("world.stress_scale", "the protocol's stages need a stress scale > 0 Pa (sigma* = "
+                                             "sigma_wall / stress_scale)");
+    def_.laws.stress_scale = def_.stress_scale_pa;
+    def_.laws.d_mean = def_.sample ? def_.sample->d_mean : mean_diameter(def_.world);
+  }
+
+  static double mean_diameter(const WorldDef& w) {
+    double sum = 0.0;
+    for (const DiskDef& d : w.disks) sum += 2.0 * d.r;
+    return w.disks.empty() ? 0.0 : sum / static_cast<double>(w.disks.size());
   }
 
   const KeyRegistry& reg_;

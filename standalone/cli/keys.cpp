@@ -44,10 +44,13 @@ BondCreation bond_from_name(const std::string& name) {
 
 // Which ContactLaw(s) of a case a law table writes: [contact] writes both the
 // bonded and the unbonded law of "steps" stages (an unbonded contact gets
-// f_a = 0 from the core whatever h and sigma_a). Future [initial] and
-// [residual] tables pass their own selector to add_law_keys().
+// f_a = 0 from the core whatever h and sigma_a); [construction], [initial]
+// and [residual] write the protocol's laws (ProtocolLaws).
 using LawSelector = std::vector<ContactLaw*> (*)(CaseDef&);
 std::vector<ContactLaw*> contact_laws(CaseDef& c) { return {&c.world.bonded_law, &c.world.unbonded_law}; }
+std::vector<ContactLaw*> construction_law(CaseDef& c) { return {&c.laws.construction}; }
+std::vector<ContactLaw*> initial_law(CaseDef& c) { return {&c.laws.initial}; }
+std::vector<ContactLaw*> residual_law(CaseDef& c) { return {&c.laws.residual}; }
 
 template <class F>
 KeySetter law_setter(LawSelector select, F f) {
@@ -80,6 +83,10 @@ DiskDef& disk(CaseDef& c, std::size_t index) {
   if (c.world.disks.size() <= index) c.world.disks.resize(index + 1);
   return c.world.disks[index];
 }
+SampleDef& sample(CaseDef& c) {
+  if (!c.sample) c.sample.emplace();
+  return *c.sample;
+}
 StageDef& stage(CaseDef& c, std::size_t index) {
   if (c.stages.size() <= index) c.stages.resize(index + 1);
   return c.stages[index];
@@ -90,15 +97,23 @@ std::vector<TableSpec> make_tables() {
       {"world", false, "the box: gravity, density, x-periodicity, walls, stress scale"},
       {"contact", false, "contact law and bond kinetics of \"steps\" stages (bonded and unbonded contacts)"},
       {"solver", false, "time step and NLGS settings"},
-      {"disk", true, "one disk; repeated; ids are 0, 1, 2 ... in file order"},
+      {"disk", true, "one disk; repeated; ids are 0, 1, 2 ... in file order (or a [sample])"},
+      {"sample", false, "a generated sample instead of [[disk]]: random grid in a periodic box between two walls"},
+      {"construction", false, "contact law of the aggregate and densify stages (all contacts, bonds form)"},
+      {"initial", false, "contact law given to every contact at the start of the test (confine/shear)"},
+      {"residual", false, "contact law of broken bonds and new contacts during the test (no new bond)"},
       {"stage", true, "one stage; repeated; run in file order (at least one)"},
-      {"output", false, "what is written to series.csv"},
+      {"output", false, "what is written: series.csv rows, profile.csv layers, checkpoints, VTK frames"},
   };
 }
 
 std::vector<StageKindSpec> make_stage_kinds() {
   return {
       {"steps", "run a fixed number of time steps with the [contact] law"},
+      {"aggregate", "no gravity, [construction] law, bonds form, top wall held: until the kinetic energy vanishes"},
+      {"densify", "[construction] law, bonds form, top wall under sigma_star: until equilibrium"},
+      {"confine", "[initial] law on every contact (first test stage), top wall under sigma_star: until equilibrium"},
+      {"shear", "top wall moved at v_wall under sigma_star, wall-touching disks attached: up to gamma_max"},
   };
 }
 
@@ -109,6 +124,9 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   const SolverSettings solver{};
   const DiskDef disk_defaults{};
   const CaseDef case_defaults{};
+  const SampleDef sample_defaults{};
+  const ProtocolLaws laws_defaults{};
+  const StageSpec spec_defaults{};
   using T = ValueType;
   std::vector<std::string> kind_names;
   for (const auto& k : stage_kinds) kind_names.push_back(k.name);
@@ -137,7 +155,8 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.top_wall_mass = number(v); }});
   add({"world", "stress_scale", T::Number, "Pa", show(case_defaults.stress_scale_pa), false,
        non_negative(), {}, {},
-       "scale of p*, q*, sigma* (default h*sigma_a of the paper's bonded law); 0: no p*, q*",
+       "scale of p*, q*, sigma* (default: h*sigma_a of the paper's initial law, whatever the case's laws); "
+       "0: no p*, q*",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.stress_scale_pa = number(v); }});
 
   // [contact]
@@ -172,6 +191,9 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        [](CaseDef& c, std::size_t, const KeyValue& v) {
          c.world.solver.check_every = small_integer(v);
        }});
+  add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, positive(), {}, {},
+       "NLGS over-relaxation factor, in (0, 2); 1: plain Gauss-Seidel",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.relax = number(v); }});
   add({"solver", "verlet_margin", T::Number, "dimensionless", show(solver.verlet_margin), false,
        positive(), {}, {}, "neighbour-list margin / smallest diameter",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.verlet_margin = number(v); }});
@@ -208,6 +230,36 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        "constant external torque (counterclockwise)",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { disk(c, i).torque = number(v); }});
 
+  // [sample]
+  add({"sample", "n", T::Integer, "disks", show(sample_defaults.n), false, at_least(1), {}, {},
+       "number of disks (grid of ceil(sqrt n) columns)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { sample(c).n = small_integer(v); }});
+  add({"sample", "seed", T::Integer, "-", fmt::format("{}", sample_defaults.seed), false, non_negative(), {}, {},
+       "random seed (same seed, same sample)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) {
+         sample(c).seed = static_cast<std::uint64_t>(integer(v));
+       }});
+  add({"sample", "d_mean", T::Number, "m", show(sample_defaults.d_mean), false, positive(), {}, {},
+       "mean diameter <d>",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { sample(c).d_mean = number(v); }});
+  add({"sample", "d_min", T::Number, "dimensionless", show(sample_defaults.d_min), false, positive(), {}, {},
+       "smallest diameter / <d> (diameters uniform in [d_min, d_max] <d>)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { sample(c).d_min = number(v); }});
+  add({"sample", "d_max", T::Number, "dimensionless", show(sample_defaults.d_max), false, positive(), {}, {},
+       "largest diameter / <d>",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { sample(c).d_max = number(v); }});
+  add({"sample", "spacing", T::Number, "dimensionless", show(sample_defaults.spacing), false, positive(), {}, {},
+       "grid spacing / <d> (>= d_max)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { sample(c).spacing = number(v); }});
+  add({"sample", "v_max", T::Number, "m/s", show(sample_defaults.v_max), false, non_negative(), {}, {},
+       "largest initial speed (uniform in [0, v_max], random direction)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { sample(c).v_max = number(v); }});
+
+  // [construction], [initial], [residual]
+  add_law_keys(keys, "construction", laws_defaults.construction, construction_law);
+  add_law_keys(keys, "initial", laws_defaults.initial, initial_law);
+  add_law_keys(keys, "residual", laws_defaults.residual, residual_law);
+
   // [[stage]]
   add({"stage", "kind", T::String, "-", "required", true, any_value(), kind_names, {},
        "what the stage does (see the stage kinds below)",
@@ -215,11 +267,60 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"stage", "steps", T::Integer, "steps", "required", true, non_negative(), {}, {"steps"},
        "number of time steps to run",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).steps = integer(v); }});
+  const std::vector<std::string> wall_kinds = {"densify", "confine", "shear"};
+  const std::vector<std::string> protocol_kinds = {"aggregate", "densify", "confine", "shear"};
+  const std::vector<std::string> equilibrium_kinds = {"densify", "confine"};
+  add({"stage", "sigma_star", T::Number, "dimensionless", "required", true, any_value(), {}, wall_kinds,
+       "stress on the top wall / stress_scale (negative: the wall pulls)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.sigma_star = number(v); }});
+  add({"stage", "gamma_max", T::Number, "dimensionless", show(spec_defaults.gamma_max), false, positive(), {},
+       {"shear"}, "stop at this shear strain x_wall / y_wall (from the stage start)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.gamma_max = number(v); }});
+  add({"stage", "rate", T::Number, "dimensionless", show(spec_defaults.rate), false, positive(), {}, {"shear"},
+       "v_wall = rate sqrt(sigma_ref / rho), sigma_ref = max(|sigma_wall|, 0.02 stress_scale)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.rate = number(v); }});
+  add({"stage", "max_time", T::Number, "s", "none", false, positive(), {}, protocol_kinds,
+       "simulated time at most; then the stage stops, flagged timed_out in summary.json",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.max_time = number(v); }});
+  add({"stage", "dt", T::Number, "s", "rule", false, positive(), {}, protocol_kinds,
+       "time step; default: the rule dt = step_fraction <d> / v_ref (shear: / v_wall)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.dt = number(v); }});
+  add({"stage", "step_fraction", T::Number, "dimensionless", "by_kind", false, positive(), {}, protocol_kinds,
+       fmt::format("displacement per step at the reference speed / <d> (default: aggregate {}, densify {}, "
+                   "confine {}, shear {})",
+                   default_step_fraction(StageKind::Aggregate), default_step_fraction(StageKind::Densify),
+                   default_step_fraction(StageKind::Confine), default_step_fraction(StageKind::Shear)),
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.step_fraction = number(v); }});
+  add({"stage", "ke_ratio", T::Number, "dimensionless", show(spec_defaults.ke_ratio), false, positive(), {},
+       {"aggregate"}, "at rest once the kinetic energy is below ke_ratio times its value at the stage start",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.ke_ratio = number(v); }});
+  add({"stage", "speed_tol", T::Number, "dimensionless", show(spec_defaults.speed_tol), false, positive(), {},
+       equilibrium_kinds,
+       "equilibrium: rms disk speed and wall speed below speed_tol v_ref, v_ref = sqrt(sigma_ref / rho)",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.speed_tol = number(v); }});
+  add({"stage", "force_tol", T::Number, "dimensionless", show(spec_defaults.force_tol), false, positive(), {},
+       equilibrium_kinds, "equilibrium: |wall force - sigma_wall width| below force_tol sigma_ref width",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.force_tol = number(v); }});
+  add({"stage", "window_steps", T::Integer, "steps", show(spec_defaults.window_steps), false, at_least(1), {},
+       equilibrium_kinds, "equilibrium: the criterion holds for this many consecutive steps",
+       [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.window_steps = small_integer(v); }});
 
   // [output]
-  add({"output", "every", T::Integer, "steps", "1", false, at_least(1), {}, {},
-       "a series.csv row every this many steps of a stage, and at each stage's end",
+  add({"output", "every", T::Integer, "steps", "by_kind", false, at_least(1), {}, {},
+       "a series.csv row every this many steps of a stage, and at each stage's end (default: steps 1; "
+       "aggregate, densify, confine 100; shear: every 0.005 of gamma)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.every_steps = integer(v); }});
+  add({"output", "layer_height", T::Number, "m", "<d>", false, positive(), {}, {},
+       "layer height of profile.csv and of the shear band",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.layer_height_m = number(v); }});
+  add({"output", "checkpoint_every", T::Integer, "steps", fmt::format("{}", case_defaults.output.checkpoint_every),
+       false, non_negative(), {}, {},
+       "checkpoint.bin every this many steps and at each stage's end (for --resume); 0: none",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.checkpoint_every = integer(v); }});
+  add({"output", "vtk_every", T::Integer, "steps", fmt::format("{}", case_defaults.output.vtk_every), false,
+       non_negative(), {}, {},
+       "VTK frames vtk/disks_STEP.vtp, vtk/contacts_STEP.vtp every this many steps; 0: at each stage's end only",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.vtk_every = integer(v); }});
   return keys;
 }
 

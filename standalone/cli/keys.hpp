@@ -6,13 +6,15 @@
 // To add a table or a key, e.g. the protocol's:
 //  - a key: one KeySpec in make_keys() (keys.cpp) and the CaseDef field it sets
 //    (case_def.hpp); its default text read from a default-constructed struct;
-//  - a table ([sample], [initial], [residual]): one TableSpec in make_tables()
-//    and its keys; a law table reuses add_law_keys() with its own LawSelector;
-//  - a stage kind ("aggregate", "shear"): one StageKindSpec in
-//    make_stage_kinds(), its keys with stage_kinds = {"shear"}, and its runner
-//    (stages.hpp, run_case.cpp).
-// Nothing in the parser or the help changes. (A case with [sample] and no
-// [[disk]] will need the "no disks" check of case_file.cpp relaxed.)
+//  - a table: one TableSpec in make_tables() and its keys; a law table
+//    ([construction], [initial], [residual]) reuses add_law_keys() with its
+//    own LawSelector;
+//  - a stage kind: one StageKindSpec in make_stage_kinds(), its keys with
+//    stage_kinds = {"kind", ...} (a key of another kind is refused, naming
+//    it), and its runner (stages.hpp, run_case.cpp).
+// Nothing in the parser or the help changes. Checks on the case as a whole
+// ([sample] or [[disk]], protocol stages needing a box) are in
+// case_file.cpp (check_whole).
 #pragma once
 
 #include <cstdint>

@@ -1,8 +1,9 @@
 // The `cemcd` program: command line only (CLI11). Subcommands:
-//   cemcd run CASE.toml --out DIR [--set table.key=value ...]
+//   cemcd run CASE.toml --out DIR [--set table.key=value ...] [--resume]
 //   cemcd bench --disks N [--sweeps K] [--steps S] [--seed X] [--json]
 // Exit status: 0 done; 2 bad input (one line on stderr, nothing written);
 // 1 failure while running (I/O).
+#include <cstdint>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -25,11 +26,17 @@ void print_error(const std::string& what) {
   std::cerr << "cemcd: error: " << line << '\n';
 }
 
-int run_command(const std::string& case_path, const std::string& out_dir, const std::vector<std::string>& sets) {
+int run_command(const std::string& case_path, const std::string& out_dir, const std::vector<std::string>& sets,
+                const cemcd::cli::RunOptions& options) {
   using namespace cemcd::cli;
   try {
     const LoadedCase loaded = load_case(case_path, sets);
-    const RunResult result = run_case(loaded, out_dir, std::cerr);
+    const RunResult result = run_case(loaded, out_dir, std::cerr, options);
+    if (result.stopped) {
+      std::cerr << "cemcd: stopped after step " << result.stopped_at
+                << " (--stop-after-steps); checkpoint in " << out_dir << ", continue with --resume\n";
+      return 0;
+    }
     const RunSummary& s = result.summary;
     if (s.unconverged_steps > 0)
       std::cerr << "cemcd: warning: " << s.unconverged_steps << " of " << s.steps
@@ -59,14 +66,23 @@ int main(int argc, char** argv) {
   // --- cemcd run ---
   std::string case_path, out_dir;
   std::vector<std::string> sets;
+  cemcd::cli::RunOptions run_options;
+  std::int64_t stop_after_steps = -1;
   CLI::App* run = app.add_subcommand("run", "run a case file and write its results into a folder");
   run->add_option("CASE", case_path, "case file (TOML)")->required();
   run->add_option("--out", out_dir, "output folder (created if missing)")->required();
   run->add_option("--set", sets, "override a key: table.key=value or disk.INDEX.key=value (repeatable)")
       ->allow_extra_args(false);
+  run->add_flag("--resume", run_options.resume,
+                "continue the run in DIR from DIR/checkpoint.bin (same case and --set options); the results "
+                "are the same bytes as those of an uninterrupted run");
+  // Debug/test only (hidden): checkpoint after this world step and stop as if killed.
+  run->add_option("--stop-after-steps", stop_after_steps)->group("")->check(CLI::NonNegativeNumber);
   run->footer(
       "\nWrites DIR/bodies.csv, contacts.csv, series.csv, summary.json (and case_resolved.toml, the case as\n"
-      "run). Exit status: 0 done; 2 bad input (one line on stderr, DIR untouched); 1 failure while running.\n\n" +
+      "run; profile.csv for shear stages; vtk/ frames for ParaView; checkpoint.bin, what --resume continues\n"
+      "from). series.csv and profile.csv are written as NAME.tmp while the run goes on.\n"
+      "Exit status: 0 done; 2 bad input (one line on stderr, DIR untouched); 1 failure while running.\n\n" +
       keys);
 
   // --- cemcd bench (implemented in bench.cpp) ---
@@ -86,7 +102,10 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  if (*run) return run_command(case_path, out_dir, sets);
+  if (*run) {
+    if (stop_after_steps >= 0) run_options.stop_after_steps = stop_after_steps;
+    return run_command(case_path, out_dir, sets, run_options);
+  }
   if (*bench) {
     // ---- bench: the lead's run_bench (bench.cpp) ----
     try {

@@ -1,6 +1,7 @@
 // What one series.csv row reports about a world: stress (paper Eqs. 12-13),
 // p*, q* (Eq. 11), strains from the walls (Eq. 15), void ratio, contact and
-// bond counts, solver figures. A quantity a case does not define is empty.
+// bond counts, solver figures, the top wall's control and the inertia
+// number. A quantity a case does not define is empty.
 // Sign convention (soil mechanics): compression positive.
 #pragma once
 
@@ -11,8 +12,10 @@
 
 namespace cemcd::cli {
 
-// Sample strains from the top wall, w.r.t. its height at the case start:
-// eps_xx = 0, eps_yy = -(y_wall - y_wall0) / y_wall0, gamma = x_wall / y_wall,
+// Sample strains from the top wall, w.r.t. a reference height y_wall0 and the
+// wall's displacement x_wall since the reference: eps_xx = 0,
+// eps_yy = -(y_wall - y_wall0) / y_wall0 (compression positive),
+// gamma = x_wall / y_wall,
 // eps_1,3 = (eps_xx + eps_yy)/2 +- sqrt(((eps_xx - eps_yy)/2)^2 + (gamma/2)^2)
 // (Eq. 15), eps_p = eps_1 + eps_3, eps_q = eps_1 - eps_3. All dimensionless.
 struct WallStrain {
@@ -22,6 +25,27 @@ struct WallStrain {
   double eps_q = 0.0;
 };
 WallStrain wall_strain(double y_wall_m, double y_wall0_m, double x_wall_m);
+
+// The reference of the strains and the scales of a row.
+struct ObserveRef {
+  // Height of the top wall above the bottom wall at the reference (the case
+  // start for "steps" stages, the stage start for protocol stages), m;
+  // empty without two walls.
+  std::optional<double> y_wall0_m;
+  double x_shift0_m = 0.0;       // top wall's x shift at the reference, m
+  double stress_scale_pa = 0.0;  // p*, q*, sigma* scale (0: none)
+  double d_mean_m = 0.0;         // <d>, m (inertia number)
+};
+
+// Figures of the last time step that the world does not keep in its state
+// (the run keeps them, so that a resumed run reports the same).
+struct LastStep {
+  std::int32_t iterations = 0;
+  double residual_qm = 0.0, residual_max = 0.0;
+  bool converged = true;
+  double wall_force_y = 0.0;  // N/m, force of the disks on the top wall (upward +)
+};
+LastStep last_step_of(const World& world);
 
 struct Observation {
   std::int64_t step = 0;
@@ -33,7 +57,7 @@ struct Observation {
   std::optional<double> p_star, q_star;
   // Need two walls (y_wall: height of the top wall above the bottom wall):
   std::optional<double> gamma, eps_p, eps_q, y_wall_m;
-  std::optional<double> x_wall_m;  // top wall's cumulative horizontal shift; needs a top wall
+  std::optional<double> x_wall_m;  // top wall's horizontal displacement since the reference; needs a top wall
   int n_contacts = 0;
   int n_bonded = 0;
   std::optional<double> kappa;         // bonded / contacts; empty without contacts
@@ -43,13 +67,30 @@ struct Observation {
   bool converged = true;
   double kinetic_energy_j_per_m = 0.0;
   std::int64_t bonds_formed = 0, bonds_broken = 0;  // since the world was built
+  // The top wall (empty without one):
+  std::optional<double> sigma_star;    // imposed stress / scale, while stress-controlled
+  std::optional<double> v_wall_m_s;    // horizontal velocity
+  std::optional<double> wall_force_y;  // N/m, of the disks on the wall (upward +), last step
+  // I = v_wall / H * <d> / sqrt(|sigma_wall| / rho), H the band thickness
+  // when known (set_band), else the sample height; empty when sigma_wall = 0.
+  std::optional<double> inertia_number;
+  // The shear band (set_band; shear stages): H / <d>, void ratio and kappa inside.
+  std::optional<double> band_thickness_d, band_void_ratio, band_kappa;
 };
 
-// y_wall0_m: height of the top wall above the bottom wall at the case start
-// (empty without two walls); stress_scale_pa: p*, q* scale (0: none).
-Observation observe(const World& world, std::optional<double> y_wall0_m, double stress_scale_pa);
+Observation observe(const World& world, const ObserveRef& ref, const LastStep& last);
+
+// Inertia number I = v_wall / H * d / sqrt(|sigma| / rho); empty if sigma = 0 or H <= 0.
+std::optional<double> inertia_number(double v_wall, double height, double d_mean, double sigma, double rho);
+
+// Adds the band figures to a row and takes its thickness for the inertia number.
+void set_band(Observation& o, const World& world, const ObserveRef& ref, double thickness_m, double void_ratio,
+              double kappa);
 
 // Height of the top wall above the bottom wall, m; empty without two walls.
 std::optional<double> wall_height(const World& world);
+
+// Imposed stress of the top wall, Pa, while it is stress-controlled.
+std::optional<double> wall_sigma(const World& world);
 
 }  // namespace cemcd::cli

@@ -16,7 +16,8 @@ const char* const kSeriesHeader =
     "step,time,stage,gamma,p_star,q_star,sxx,syy,sxy,eps_p,eps_q,void_ratio,y_wall,x_wall,"
     "n_contacts,n_bonded,kappa,iterations,"
     // extra columns (not in SPEC 4):
-    "syx,residual_qm,residual_max,converged,kinetic_energy,coordination,bonds_formed,bonds_broken";
+    "syx,residual_qm,residual_max,converged,kinetic_energy,coordination,bonds_formed,bonds_broken,"
+    "sigma_star,v_wall,wall_force_y,inertia_number,band_thickness_d,band_void_ratio,band_kappa";
 
 namespace {
 
@@ -70,18 +71,15 @@ void write_contacts_csv(std::ostream& out, const World& world) {
                        num(c.m), c.bonded ? 1 : 0, num(c.gap));
 }
 
-SeriesWriter::SeriesWriter(const std::filesystem::path& dir) : file_(dir / "series.csv") {
-  file_.stream() << kSeriesHeader << '\n';
-}
-
-void SeriesWriter::write(const Observation& o, const std::string& stage_kind) {
-  file_.stream() << fmt::format(
-      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.step, num(o.time_s),
-      stage_kind, cell(o.gamma), cell(o.p_star), cell(o.q_star), cell(o.sxx_pa), cell(o.syy_pa), cell(o.sxy_pa),
-      cell(o.eps_p), cell(o.eps_q), cell(o.void_ratio), cell(o.y_wall_m), cell(o.x_wall_m), o.n_contacts,
-      o.n_bonded, cell(o.kappa), o.iterations, cell(o.syx_pa), num(o.residual_qm), num(o.residual_max),
-      o.converged ? 1 : 0, num(o.kinetic_energy_j_per_m), num(o.coordination), o.bonds_formed, o.bonds_broken);
-  ++rows_;
+std::string series_row(const Observation& o, const std::string& stage_kind) {
+  return fmt::format(
+      "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", o.step,
+      num(o.time_s), stage_kind, cell(o.gamma), cell(o.p_star), cell(o.q_star), cell(o.sxx_pa), cell(o.syy_pa),
+      cell(o.sxy_pa), cell(o.eps_p), cell(o.eps_q), cell(o.void_ratio), cell(o.y_wall_m), cell(o.x_wall_m),
+      o.n_contacts, o.n_bonded, cell(o.kappa), o.iterations, cell(o.syx_pa), num(o.residual_qm),
+      num(o.residual_max), o.converged ? 1 : 0, num(o.kinetic_energy_j_per_m), num(o.coordination),
+      o.bonds_formed, o.bonds_broken, cell(o.sigma_star), cell(o.v_wall_m_s), cell(o.wall_force_y),
+      cell(o.inertia_number), cell(o.band_thickness_d), cell(o.band_void_ratio), cell(o.band_kappa));
 }
 
 namespace {
@@ -124,15 +122,9 @@ void write_summary_json(std::ostream& out, const RunSummary& s) {
   j["max_iterations"] = quantity(s.max_iterations, "dimensionless");
   j["mean_iterations"] = quantity(s.mean_iterations, "dimensionless");
   j["series_rows"] = quantity(s.series_rows, "dimensionless");
+  j["profiles"] = quantity(s.profiles, "dimensionless");
   ordered_json stages = ordered_json::array();
-  for (std::size_t i = 0; i < s.stages.size(); ++i) {
-    const StageSummary& st = s.stages[i];
-    stages.push_back(ordered_json{{"index", i},
-                                  {"kind", st.kind},
-                                  {"steps", quantity(st.steps, "dimensionless")},
-                                  {"end_step", quantity(st.end_step, "dimensionless")},
-                                  {"end_time", quantity(st.end_time_s, "s")}});
-  }
+  for (const std::string& record : s.stage_records) stages.push_back(ordered_json::parse(record));
   j["stages"] = std::move(stages);
   out << j.dump(2) << '\n';
 }

@@ -1,9 +1,11 @@
 // The files a run writes into its output folder (SPEC 4): bodies.csv,
 // contacts.csv, series.csv, summary.json (and case_resolved.toml, the case as
-// run). Numbers are printed in the shortest form that reads back to the same
-// double; nothing depends on the wall clock, so the same case gives the same
-// bytes. Each file is written under a temporary name and renamed into place
-// once complete: a reader never sees a half-written final file.
+// run; profile.csv, checkpoint.bin and vtk/ are written by profile_output,
+// checkpoint and vtk_output). Numbers are printed in the shortest form that
+// reads back to the same double; nothing depends on the wall clock, so the
+// same case gives the same bytes. Each file is written under a temporary name
+// and renamed into place once complete: a reader never sees a half-written
+// final file.
 #pragma once
 
 #include <cstdint>
@@ -39,7 +41,14 @@ class AtomicFile {
   bool finished_ = false, committed_ = false;
 };
 
-// The header lines (SPEC 4; series.csv adds its extra columns after SPEC's).
+// The header lines (SPEC 4; series.csv adds its extra columns after SPEC's:
+// syx, residual_qm, residual_max, converged, kinetic_energy (J/m),
+// coordination, bonds_formed, bonds_broken, sigma_star (imposed wall stress /
+// scale, while stress-controlled), v_wall (m/s), wall_force_y (N/m, force of
+// the disks on the top wall, upward +), inertia_number, band_thickness_d
+// (H/<d>), band_void_ratio, band_kappa (shear rows)). In protocol stages
+// gamma, eps_p, eps_q and x_wall are measured from the stage start (height
+// and x shift of the top wall then); in "steps" stages from the case start.
 extern const char* const kBodiesHeader;
 extern const char* const kContactsHeader;
 extern const char* const kSeriesHeader;
@@ -47,31 +56,14 @@ extern const char* const kSeriesHeader;
 void write_bodies_csv(std::ostream& out, const World& world);
 void write_contacts_csv(std::ostream& out, const World& world);
 
-// series.csv, one row per call to write(); empty cells for undefined values.
-class SeriesWriter {
- public:
-  explicit SeriesWriter(const std::filesystem::path& dir);
-  void write(const Observation& o, const std::string& stage_kind);
-  std::int64_t rows() const { return rows_; }
-  AtomicFile& file() { return file_; }
-
- private:
-  AtomicFile file_;
-  std::int64_t rows_ = 0;
-};
-
-struct StageSummary {
-  std::string kind;
-  std::int64_t steps = 0;       // steps the stage ran
-  std::int64_t end_step = 0;    // world step index at its end
-  double end_time_s = 0.0;
-};
+// One series.csv row (with its newline); empty cells for undefined values.
+std::string series_row(const Observation& o, const std::string& stage_kind);
 
 // What summary.json records (every value with its unit, or "dimensionless").
 struct RunSummary {
   std::int64_t steps = 0;
   double time_s = 0.0;
-  double dt_s = 0.0;
+  double dt_s = 0.0;                       // time step of the last stage
   std::size_t disks = 0;
   double stress_scale_pa = 0.0;
   Observation final_state;                 // the state at the end
@@ -80,7 +72,8 @@ struct RunSummary {
   int max_iterations = 0;                  // largest NLGS sweeps of one step
   double mean_iterations = 0.0;
   std::int64_t series_rows = 0;
-  std::vector<StageSummary> stages;
+  std::int64_t profiles = 0;               // profiles written to profile.csv
+  std::vector<std::string> stage_records;  // one JSON object per stage (stage_summary.hpp)
 };
 
 void write_summary_json(std::ostream& out, const RunSummary& summary);

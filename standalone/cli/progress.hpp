@@ -1,5 +1,10 @@
 // A progress line on stderr for long runs, at most every `interval_s` of wall
-// clock: stage, step, simulated time, NLGS sweeps, estimated time left.
+// clock: stage (number and kind), step of the stage, gamma (shear stages),
+// simulated time, NLGS sweeps of the last step, wall-clock time elapsed and
+// left. Time left: for a shear stage from the rate of gamma over the last
+// interval (to gamma_max), for a "steps" stage from the rate of steps over
+// the last interval; for the other stages it is unknown (their end is a
+// criterion), and the line shows the elapsed time only.
 // Wall-clock figures go to this line only, never into the result files.
 #pragma once
 
@@ -11,24 +16,37 @@
 
 namespace cemcd::cli {
 
+// Where a stage is, for the line.
+struct ProgressPoint {
+  std::int64_t stage_step = 0;
+  std::optional<std::int64_t> stage_steps;  // planned steps of the stage ("steps")
+  std::optional<double> gamma;              // shear: the stage's gamma ...
+  double gamma_max = 0.0;                   // ... and where it stops
+  double time_s = 0.0;                      // simulated time
+  int iterations = 0;                       // NLGS sweeps of the last step
+};
+
 class Progress {
  public:
-  // planned_steps: steps of the whole case when known (for the time left).
-  Progress(std::ostream& log, std::optional<std::int64_t> planned_steps, double interval_s = 2.0);
+  explicit Progress(std::ostream& log, double interval_s = 2.0);
 
   // After each step; prints only if interval_s has passed since the last line.
-  void update(const std::string& stage_label, std::int64_t stage_step, std::optional<std::int64_t> stage_steps,
-              double time_s, int iterations, std::int64_t steps_done);
+  void update(const std::string& stage_label, const ProgressPoint& at);
+  // A new stage starts: the rates of the last one do not apply.
+  void new_stage();
 
   double elapsed_s() const;
 
  private:
   using Clock = std::chrono::steady_clock;
   std::ostream& log_;
-  std::optional<std::int64_t> planned_steps_;
   double interval_s_;
-  Clock::time_point start_, last_;
-  std::int64_t steps_at_last_ = 0;
+  Clock::time_point start_, last_;  // of the run, of the last line
+  // Where the stage was at the last line (or at its first step seen): the rates.
+  bool have_ref_ = false;
+  Clock::time_point ref_time_;
+  std::int64_t ref_step_ = 0;
+  double ref_gamma_ = 0.0;
 };
 
 }  // namespace cemcd::cli

@@ -8,8 +8,11 @@
 
 #include "cemcd/measure.hpp"
 #include "cemcd/world.hpp"
+#include "checkpoint.hpp"
 #include "observe.hpp"
+#include "profile_output.hpp"
 #include "stage_context.hpp"
+#include "vtk_output.hpp"
 
 namespace cemcd::cli {
 namespace fs = std::filesystem;
@@ -17,6 +20,10 @@ namespace fs = std::filesystem;
 const std::map<std::string, StageRunner>& stage_runners() {
   static const std::map<std::string, StageRunner> kinds = {
       {"steps", {run_steps_stage, steps_stage_length}},
+      {"aggregate", {run_protocol_stage, unknown_length}},
+      {"densify", {run_protocol_stage, unknown_length}},
+      {"confine", {run_protocol_stage, unknown_length}},
+      {"shear", {run_shear_stage, unknown_length}},
   };
   return kinds;
 }
@@ -41,6 +48,35 @@ std::vector<const StageRunner*> kinds_of(const CaseDef& def) {
   return out;
 }
 
+bool has_shear_stage(const CaseDef& def) {
+  for (const StageDef& s : def.stages)
+    if (s.kind == "shear") return true;
+  return false;
+}
+
+// The checkpoint --resume continues from, checked against the case.
+Checkpoint checkpoint_to_resume(const fs::path& out_dir, std::uint64_t hash, const CaseDef& def) {
+  const fs::path file = out_dir / "checkpoint.bin";
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw InputError("--resume", fmt::format("no checkpoint {} to resume from (run without --resume to start "
+                                             "the case)",
+                                             file.string()));
+  Checkpoint c;
+  try {
+    c = read_checkpoint(file);
+  } catch (const CheckpointError& e) {
+    throw InputError("--resume", fmt::format("cannot resume from {}: {}", file.string(), e.what()));
+  }
+  if (c.case_hash != hash)
+    throw InputError("--resume", fmt::format("{} was written by another case (the resolved case differs: resume "
+                                             "with the same case file and the same --set options)",
+                                             file.string()));
+  if (c.book.stage_index > def.stages.size() || c.world.disks.size() != def.world.disks.size())
+    throw InputError("--resume", fmt::format("{} does not match the case's stages or disks", file.string()));
+  return c;
+}
+
 // Removes the output folder if this run created it and it stayed empty.
 struct CreatedDir {
   fs::path path;
@@ -56,48 +92,92 @@ struct CreatedDir {
 
 }  // namespace
 
-RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostream& log) {
+RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostream& log,
+                   const RunOptions& options) {
   const CaseDef& def = loaded.def;
+  const std::uint64_t hash = case_hash(loaded.resolved_toml);
   // --- everything that can reject the input, before the folder is touched ---
   check_out_dir(out_dir);
   const std::vector<const StageRunner*> kinds = kinds_of(def);
-  World world(def.world);  // throws InputError (overlaps, disks outside walls, ...)
-  std::optional<std::int64_t> planned_steps = 0;
-  for (std::size_t i = 0; i < kinds.size(); ++i) {
-    const auto n = kinds[i]->planned_steps(def.stages[i]);
-    planned_steps = (planned_steps && n) ? std::optional<std::int64_t>(*planned_steps + *n) : std::nullopt;
+  std::optional<World> world_holder;
+  RunBook book;
+  if (options.resume) {
+    Checkpoint c = checkpoint_to_resume(out_dir, hash, def);
+    world_holder.emplace(std::move(c.world));
+    book = std::move(c.book);
+  } else {
+    world_holder.emplace(def.world);  // throws InputError (overlaps, disks outside walls, ...)
+    book.y_wall0_m = cli::wall_height(*world_holder);
+    book.bonds_at_start = count_contacts(*world_holder).bonded;
   }
-
-  RunResult result;
-  RunSummary& summary = result.summary;
-  summary.disks = world.n_disks();
-  summary.dt_s = def.world.solver.dt;
-  summary.stress_scale_pa = def.stress_scale_pa;
-  summary.bonds_at_start = count_contacts(world).bonded;
+  World& world = *world_holder;
 
   // --- the output folder ---
   CreatedDir dir{out_dir};
   dir.created = !fs::exists(out_dir);
   fs::create_directories(out_dir);
-  SeriesWriter series(out_dir);
-  Progress progress(log, planned_steps);
-  StageContext ctx(world, def, series, progress, log);
+  const bool profile = has_shear_stage(def);
+  std::optional<RunFiles> files_holder;
+  if (options.resume) {
+    try {
+      files_holder.emplace(RunFiles{out_dir, StreamedFile::resume(out_dir / "series.csv", book.series_bytes),
+                                    std::nullopt, hash});
+      if (profile) files_holder->profile.emplace(StreamedFile::resume(out_dir / "profile.csv", book.profile_bytes));
+    } catch (const std::runtime_error& e) {
+      throw InputError("--resume", e.what());
+    }
+  } else {
+    // A fresh start: what an earlier run left to resume from is stale now.
+    std::error_code ec;
+    for (const char* name : {"checkpoint.bin", "checkpoint.bin.tmp", "profile.csv", "profile.csv.tmp"})
+      fs::remove(out_dir / name, ec);
+    remove_vtk_files(out_dir);
+    files_holder.emplace(RunFiles{out_dir, StreamedFile::create(out_dir / "series.csv", kSeriesHeader),
+                                  std::nullopt, hash});
+    if (profile) files_holder->profile.emplace(StreamedFile::create(out_dir / "profile.csv", kProfileHeader));
+  }
+  dir.keep = true;  // it holds the run's (temporary) files from now on
+  RunFiles& files = *files_holder;
 
-  for (std::size_t i = 0; i < def.stages.size(); ++i) {
-    const StageDef& stage = def.stages[i];
-    ctx.begin_stage(i, stage, kinds[i]->planned_steps(stage));
-    kinds[i]->run(ctx, stage);
-    summary.stages.push_back({stage.kind, ctx.stage_steps_done(), world.step_index(), world.time()});
+  RunControl control;
+  // A resumed run does not stop again where the earlier one was stopped.
+  if (options.stop_after_steps && *options.stop_after_steps > world.step_index())
+    control.stop_after_steps = options.stop_after_steps;
+  Progress progress(log);
+  StageContext ctx(world, def, book, files, progress, log, control);
+
+  RunResult result;
+  try {
+    for (std::size_t i = book.stage_index; i < def.stages.size(); ++i) {
+      ctx.begin_stage(i);
+      kinds[i]->run(ctx, def.stages[i]);
+    }
+  } catch (const StopRequested&) {
+    result.stopped = true;
+    result.stopped_at = world.step_index();
+    result.wall_clock_s = progress.elapsed_s();
+    return result;
   }
 
-  const StepTally& tally = ctx.tally();
+  RunSummary& summary = result.summary;
+  summary.disks = world.n_disks();
+  summary.dt_s = world.state().solver.dt;
+  summary.stress_scale_pa = def.stress_scale_pa;
+  summary.bonds_at_start = book.bonds_at_start;
+  const StepTally& tally = book.tally;
   summary.steps = world.step_index();
   summary.time_s = world.time();
-  summary.final_state = observe(world, ctx.y_wall0_m(), def.stress_scale_pa);
+  ObserveRef ref;
+  ref.y_wall0_m = book.y_wall0_m;
+  ref.stress_scale_pa = def.stress_scale_pa;
+  ref.d_mean_m = def.laws.d_mean;
+  summary.final_state = observe(world, ref, book.last);
   summary.unconverged_steps = tally.unconverged_steps;
   summary.max_iterations = tally.max_iterations;
   summary.mean_iterations = tally.steps ? tally.sum_iterations / static_cast<double>(tally.steps) : 0.0;
-  summary.series_rows = series.rows();
+  summary.series_rows = book.series_rows;
+  summary.profiles = book.profile_rows;
+  summary.stage_records = book.stage_records;
 
   // --- complete files under temporary names, then renamed into place ---
   AtomicFile bodies(out_dir / "bodies.csv");
@@ -112,14 +192,13 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
   AtomicFile summary_file(out_dir / "summary.json");
   write_summary_json(summary_file.stream(), summary);
   summary_file.finish();
-  series.file().finish();
 
-  series.file().commit();
+  files.series.commit();
+  if (files.profile) files.profile->commit();
   bodies.commit();
   contacts.commit();
   resolved.commit();
   summary_file.commit();  // last: its presence means the run is complete
-  dir.keep = true;
   result.wall_clock_s = progress.elapsed_s();
   return result;
 }

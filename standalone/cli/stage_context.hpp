@@ -1,66 +1,109 @@
-// What a stage runner works with: the world, one time step with its
-// bookkeeping (counts, max_iter warnings, progress line) and series rows.
+// What a stage runner works with: the world, the run's bookkeeping (RunBook),
+// one time step with its tallies (counts, max_iter warnings, progress line),
+// series rows, profile rows, and what happens between two steps and at a
+// stage's end (VTK frames, checkpoints, --stop-after-steps).
+//
+// A runner is resumable: it reads where the stage is from the book
+// (stage_begun, stage_steps_done, progress) and goes on from there, so the
+// same runner serves a fresh run and a resumed one.
 #pragma once
 
 #include <cstdint>
+#include <exception>
+#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "case_def.hpp"
+#include "cemcd/analysis.hpp"
 #include "cemcd/world.hpp"
 #include "outputs.hpp"
 #include "progress.hpp"
+#include "run_book.hpp"
+#include "streamed_file.hpp"
 
 namespace cemcd::cli {
 
-// Over the whole run.
-struct StepTally {
-  std::int64_t steps = 0;
-  std::int64_t unconverged_steps = 0;
-  int max_iterations = 0;
-  double sum_iterations = 0.0;
+// The files the run writes while it goes on.
+struct RunFiles {
+  std::filesystem::path out_dir;
+  StreamedFile series;                  // series.csv
+  std::optional<StreamedFile> profile;  // profile.csv, when the case has a shear stage
+  std::uint64_t case_hash = 0;          // of the resolved case, stored in each checkpoint
+};
+
+struct RunControl {
+  // Debug/test: after this world step, write a checkpoint and stop as if
+  // killed (the streamed files stay under their temporary names).
+  std::optional<std::int64_t> stop_after_steps;
+};
+
+// Thrown when --stop-after-steps is reached (after the checkpoint).
+struct StopRequested : std::exception {
+  const char* what() const noexcept override { return "stopped (--stop-after-steps)"; }
 };
 
 class StageContext {
  public:
-  StageContext(World& world, const CaseDef& def, SeriesWriter& series, Progress& progress, std::ostream& log);
+  StageContext(World& world, const CaseDef& def, RunBook& book, RunFiles& files, Progress& progress,
+               std::ostream& log, RunControl control);
 
   World& world() { return world_; }
   const CaseDef& case_def() const { return def_; }
+  RunBook& book() { return book_; }
 
-  // Called by the driver before each stage.
-  void begin_stage(std::size_t index, const StageDef& stage, std::optional<std::int64_t> planned_steps);
-  const StageDef& stage() const { return *stage_; }
-  std::int64_t stage_steps_done() const { return stage_steps_done_; }
+  // Called by the driver before each stage (also when resuming inside it).
+  void begin_stage(std::size_t index);
+  std::size_t stage_index() const { return stage_index_; }
+  const StageDef& stage() const { return def_.stages[stage_index_]; }
+  // The stage's setting is applied (after cemcd::begin_stage for protocol kinds).
+  void mark_begun();
+  std::int64_t stage_steps_done() const { return book_.stage_steps_done; }
 
-  // Series interval of this stage: [output] every, else the kind's default.
+  // Series interval of this stage in steps: [output] every, else the kind's default.
   std::int64_t output_every(std::int64_t kind_default_steps) const;
 
-  // One time step: advance, count, warn when NLGS hit max_iter, progress line.
+  // One time step: world.step(), then after_step().
   StepReport step();
-  // A series.csv row of the present state.
-  void record();
+  // After a step taken by the runner (e.g. through cemcd::advance_stage):
+  // counts, warns when NLGS hit max_iter, progress line (gamma: shear).
+  void after_step(std::optional<double> gamma = std::nullopt, double gamma_max = 0.0);
 
-  const StepTally& tally() const { return tally_; }
-  // Height of the top wall above the bottom wall when the context was made
-  // (the case start), m: the reference of the strains. Empty without two walls.
-  std::optional<double> y_wall0_m() const { return y_wall0_m_; }
+  // Strain reference and scales of this stage's rows.
+  ObserveRef observe_ref() const;
+  Observation observe() const;
+  // A series.csv row of the present state (or of `o`).
+  void record();
+  void record(const Observation& o);
+  // A profile (profile.csv rows) of the present state; x_wall: the top
+  // wall's displacement since the shear start, m.
+  void write_profile(const std::vector<Layer>& layers, double gamma, double x_wall);
+
+  // After a step that did not end the stage: a VTK frame every
+  // [output] vtk_every steps, a checkpoint every checkpoint_every steps,
+  // the --stop-after-steps stop.
+  void between_steps();
+  // The stage is over: its summary.json entry (JSON text); then a VTK frame,
+  // a checkpoint, the --stop-after-steps stop.
+  void finish_stage(std::string record);
+
+  // Writes checkpoint.bin now (streamed files flushed, their sizes recorded).
+  void checkpoint();
 
  private:
+  void at_step_end(bool stage_end);
+
   World& world_;
   const CaseDef& def_;
-  SeriesWriter& series_;
+  RunBook& book_;
+  RunFiles& files_;
   Progress& progress_;
   std::ostream& log_;
-  std::optional<double> y_wall0_m_;  // height of the top wall above the bottom one at the case start
-  const StageDef* stage_ = nullptr;
+  RunControl control_;
   std::size_t stage_index_ = 0;
   std::string stage_label_;
-  std::optional<std::int64_t> stage_planned_;
-  std::int64_t stage_steps_done_ = 0;
-  StepTally tally_;
-  int warnings_printed_ = 0;
 };
 
 }  // namespace cemcd::cli

@@ -127,18 +127,18 @@ void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies, double 
     double p[3];
     const Status st = local_solve(c, A, B, p);
     if (relax != 1.0 && st == Status::Stick) {
-      // Over-relaxation of sticking updates, projected back into the
-      // shifted cone. The fixed point (dP = 0) is the same; the check pass
-      // measures the exact one. (Relaxing sliding updates too makes more
-      // contacts miss the fast sticking path, for no gain in sweeps.)
-      for (int q = 0; q < 3; ++q) p[q] = c.p[q] + relax * (p[q] - c.p[q]);
-      double S = p[0] + c.fa;
-      if (S < 0.0) {
-        S = 0.0;
-        p[0] = -c.fa;
+      // Over-relaxation of sticking updates (SOR in the linear regime). A
+      // relaxed impulse outside the shifted cone is not projected: the exact
+      // update is kept, so the fixed point is the exact one (a clamped
+      // overshoot would pin sticking contacts on the cone's surface).
+      double r[3];
+      for (int q = 0; q < 3; ++q) r[q] = c.p[q] + relax * (p[q] - c.p[q]);
+      const double S = r[0] + c.fa;
+      if (S >= 0.0 && std::abs(r[1]) <= c.mu * S && std::abs(r[2]) <= c.mur * S) {
+        p[0] = r[0];
+        p[1] = r[1];
+        p[2] = r[2];
       }
-      p[1] = std::clamp(p[1], -c.mu * S, c.mu * S);
-      p[2] = std::clamp(p[2], -c.mur * S, c.mur * S);
     }
     apply(c, p[0] - c.p[0], p[1] - c.p[1], p[2] - c.p[2], A, B);
     c.p[0] = p[0];

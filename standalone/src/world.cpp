@@ -172,7 +172,17 @@ void World::set_laws(const ContactLaw& bonded, const ContactLaw& unbonded) {
   impl_->s.unbonded_law = unbonded;
 }
 void World::set_kinetics(const BondKinetics& k) { impl_->s.kinetics = k; }
-void World::set_solver(const SolverSettings& st) { impl_->s.solver = st; }
+void World::set_solver(const SolverSettings& st) {
+  WorldState& s = impl_->s;
+  // Stored impulses are forces x dt: rescale them so that the reported forces
+  // and the next warm start stay the same when the time step changes.
+  if (st.dt != s.solver.dt && s.solver.dt > 0.0) {
+    const double k = st.dt / s.solver.dt;
+    for (Contact& c : s.contacts)
+      for (double& p : c.impulse) p *= k;
+  }
+  s.solver = st;
+}
 void World::set_gravity(Vec2 g) { impl_->s.gravity = g; }
 
 int World::bond_close_pairs() {

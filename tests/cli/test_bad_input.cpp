@@ -247,5 +247,82 @@ TEST(cli_bad_input, ExistingOutputFolderLeftAsItWas) {
   EXPECT_EQ(read_text(tmp / "out" / "bodies.csv"), "old results\n");
 }
 
+// --- the protocol: [sample], law tables, protocol stages ---
+const std::string kSample = "[sample]\nn = 16\n";
+std::string protocol_stage(const std::string& kind, const std::string& keys = "") {
+  return "[[stage]]\nkind = \"" + kind + "\"\n" + keys;
+}
+
+TEST(cli_bad_input, ProtocolCaseIsValid) {
+  // The base of the tests below: stopped after one step, nothing wrong in it.
+  TempDir tmp;
+  write_text(tmp / "case.toml", kSample + protocol_stage("aggregate") + protocol_stage("densify", "sigma_star = 0.01\n"));
+  const RunResult r = run_cemcd(
+      {"run", (tmp / "case.toml").string(), "--out", (tmp / "out").string(), "--stop-after-steps", "1"}, tmp.path());
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
+TEST(cli_bad_input, SigmaStarMissing) {
+  expect_rejected(kSample + protocol_stage("aggregate") + protocol_stage("aggregate") + protocol_stage("densify"),
+                  R"(stage\[2\]\.sigma_star.*missing)");
+}
+
+TEST(cli_bad_input, SigmaStarMissingOnShear) {
+  expect_rejected(kSample + protocol_stage("shear", "gamma_max = 0.1\n"), R"(stage\[0\]\.sigma_star)");
+}
+
+TEST(cli_bad_input, GammaMaxNotPositive) {
+  expect_rejected(kSample + protocol_stage("shear", "sigma_star = 0.02\ngamma_max = 0.0\n"),
+                  R"(stage\[0\]\.gamma_max)");
+  expect_rejected(kSample + protocol_stage("shear", "sigma_star = 0.02\ngamma_max = -1\n"),
+                  R"(stage\[0\]\.gamma_max)");
+}
+
+TEST(cli_bad_input, SampleAndDisks) {
+  expect_rejected(kSample + kDisks + protocol_stage("aggregate"), R"(\bsample\b.*disk)");
+}
+
+TEST(cli_bad_input, SampleAndWorldBox) {
+  expect_rejected("[world]\nperiodic_width = 0.1\n" + kSample + protocol_stage("aggregate"),
+                  R"(world\.periodic_width)");
+}
+
+TEST(cli_bad_input, UnknownKeyInInitial) {
+  expect_rejected(kSample + "[initial]\nmu = 0.3\n" + protocol_stage("aggregate"), R"(initial\.mu\b)");
+}
+
+TEST(cli_bad_input, NegativeResidualFriction) {
+  expect_rejected(kSample + "[residual]\nmu_s = -0.3\n" + protocol_stage("aggregate"), R"(residual\.mu_s)");
+}
+
+TEST(cli_bad_input, DensifyKeyOnShearStage) {
+  expect_rejected(kSample + protocol_stage("shear", "sigma_star = 0.02\nwindow_steps = 10\n"),
+                  R"(stage\[0\]\.window_steps.*shear)");
+}
+
+TEST(cli_bad_input, ShearKeyOnAggregateStage) {
+  expect_rejected(kSample + protocol_stage("aggregate", "gamma_max = 1\n"), R"(stage\[0\]\.gamma_max)");
+}
+
+TEST(cli_bad_input, SampleWithoutDisks) {
+  expect_rejected("[sample]\nn = 0\n" + protocol_stage("aggregate"), R"(sample\.n\b)");
+}
+
+TEST(cli_bad_input, SampleSpacingBelowLargestDiameter) {
+  expect_rejected("[sample]\nn = 16\nspacing = 1.2\n" + protocol_stage("aggregate"), R"(sample\.spacing)");
+}
+
+TEST(cli_bad_input, ProtocolStageWithoutBox) {
+  expect_rejected(disk("0", "0", "0.005") + protocol_stage("aggregate"), R"(stage\[0\]\.kind)");
+}
+
+TEST(cli_bad_input, ProtocolWithoutStressScale) {
+  expect_rejected("[world]\nstress_scale = 0\n" + kSample + protocol_stage("aggregate"), R"(world\.stress_scale)");
+}
+
+TEST(cli_bad_input, ResumeWithoutCheckpoint) {
+  expect_rejected(valid_case(), R"(--resume.*checkpoint)", {"--resume"});
+}
+
 }  // namespace
 }  // namespace cemcd::test

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "case_file.hpp"
+#include "cemcd/protocol.hpp"
+#include "cemcd/sample.hpp"
 #include "cemcd/types.hpp"
 #include "keys.hpp"
 #include "run_case.hpp"
@@ -114,6 +116,83 @@ TEST(cli_case_file, MessagesSayWhatWasGivenAndExpected) {
 
   const std::string kind = error_of(kMinimal + "[[stage]]\nkind = \"steps\"\nsteps = 1\nsigma_star = 1\n");
   EXPECT_NE(kind.find("stage[1].sigma_star"), std::string::npos) << kind;
+}
+
+TEST(cli_case_file, ProtocolDefaultsAreTheCoreDefaults) {
+  const cli::CaseDef c = parse_case("[sample]\n[[stage]]\nkind = \"aggregate\"\n[[stage]]\nkind = \"shear\"\n"
+                                    "sigma_star = 0.02\n",
+                                    "protocol")
+                             .def;
+  ASSERT_TRUE(c.sample);
+  const SampleDef sd{};
+  EXPECT_EQ(c.sample->n, sd.n);
+  EXPECT_EQ(c.sample->seed, sd.seed);
+  EXPECT_EQ(c.sample->d_mean, sd.d_mean);
+  EXPECT_EQ(c.sample->d_min, sd.d_min);
+  EXPECT_EQ(c.sample->d_max, sd.d_max);
+  EXPECT_EQ(c.sample->spacing, sd.spacing);
+  EXPECT_EQ(c.sample->v_max, sd.v_max);
+  EXPECT_EQ(c.world.disks.size(), static_cast<std::size_t>(sd.n));  // generated
+  ASSERT_TRUE(c.world.periodic_width && c.world.bottom_wall && c.world.top_wall);
+  const ProtocolLaws laws{};
+  expect_same_law(c.laws.construction, laws.construction);
+  expect_same_law(c.laws.initial, laws.initial);
+  expect_same_law(c.laws.residual, laws.residual);
+  EXPECT_EQ(c.laws.stress_scale, laws.stress_scale);
+  EXPECT_EQ(c.laws.stress_scale, laws.initial.h * laws.initial.sigma_a);
+  EXPECT_EQ(c.laws.d_mean, sd.d_mean);
+  ASSERT_EQ(c.stages.size(), 2u);
+  const StageSpec spec{};
+  EXPECT_EQ(c.stages[0].spec.kind, StageKind::Aggregate);
+  EXPECT_EQ(c.stages[0].spec.ke_ratio, spec.ke_ratio);
+  EXPECT_EQ(c.stages[0].spec.max_time, spec.max_time);
+  EXPECT_EQ(c.stages[0].spec.dt, spec.dt);
+  EXPECT_EQ(c.stages[1].spec.kind, StageKind::Shear);
+  EXPECT_EQ(c.stages[1].spec.sigma_star, 0.02);
+  EXPECT_EQ(c.stages[1].spec.gamma_max, spec.gamma_max);
+  EXPECT_EQ(c.stages[1].spec.rate, spec.rate);
+  EXPECT_EQ(c.output.checkpoint_every, 2000);
+  EXPECT_EQ(c.output.vtk_every, 0);
+  EXPECT_FALSE(c.output.layer_height_m);
+}
+
+TEST(cli_case_file, ProtocolTablesAndStageKeys) {
+  const cli::CaseDef c = parse_case(
+      "[sample]\nn = 9\nseed = 7\nd_mean = 0.02\n[construction]\nmu_s = 0.5\n[initial]\nmu_r = 0.1\n"
+      "[residual]\nmu_s = 0.2\n[world]\nstress_scale = 1000\n"
+      "[[stage]]\nkind = \"densify\"\nsigma_star = 0.1\nspeed_tol = 0.01\nforce_tol = 0.02\nwindow_steps = 7\n"
+      "max_time = 5\ndt = 1e-3\n[[stage]]\nkind = \"shear\"\nsigma_star = -0.1\ngamma_max = 0.5\nrate = 0.02\n"
+      "step_fraction = 0.01\n[output]\nlayer_height = 0.03\ncheckpoint_every = 0\nvtk_every = 10\n",
+      "protocol")
+                             .def;
+  EXPECT_EQ(c.world.disks.size(), 9u);
+  EXPECT_EQ(c.laws.construction.mu_s, 0.5);
+  EXPECT_EQ(c.laws.initial.mu_r, 0.1);
+  EXPECT_EQ(c.laws.residual.mu_s, 0.2);
+  EXPECT_EQ(c.laws.stress_scale, 1000.0);
+  EXPECT_EQ(c.laws.d_mean, 0.02);
+  const StageSpec& d = c.stages[0].spec;
+  EXPECT_EQ(d.sigma_star, 0.1);
+  EXPECT_EQ(d.speed_tol, 0.01);
+  EXPECT_EQ(d.force_tol, 0.02);
+  EXPECT_EQ(d.window_steps, 7);
+  EXPECT_EQ(d.max_time, 5.0);
+  EXPECT_EQ(d.dt, 1e-3);
+  const StageSpec& s = c.stages[1].spec;
+  EXPECT_EQ(s.sigma_star, -0.1);
+  EXPECT_EQ(s.gamma_max, 0.5);
+  EXPECT_EQ(s.rate, 0.02);
+  EXPECT_EQ(s.step_fraction, 0.01);
+  EXPECT_EQ(c.output.layer_height_m, 0.03);
+  EXPECT_EQ(c.output.checkpoint_every, 0);
+  EXPECT_EQ(c.output.vtk_every, 10);
+  // The same sample from the same seed; another from another.
+  const std::string base = "[sample]\nn = 9\n[[stage]]\nkind = \"aggregate\"\n";
+  const auto a = parse_case(base, "a").def, b = parse_case(base, "b").def,
+             other = parse_case(base, "o", {"sample.seed=2"}).def;
+  EXPECT_EQ(a.world.disks[3].x, b.world.disks[3].x);
+  EXPECT_EQ(a.world.disks[3].r, b.world.disks[3].r);
+  EXPECT_NE(a.world.disks[3].r, other.world.disks[3].r);
 }
 
 TEST(cli_case_file, EveryStageKindHasARunner) {

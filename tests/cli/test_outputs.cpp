@@ -75,8 +75,10 @@ TEST(cli_outputs, StackWritesTheFourFiles) {
   TempDir tmp;
   const auto out = tmp / "out";
   run_ok(case_path("stack.toml"), out, tmp.path());
-  EXPECT_EQ(entries(out), (std::vector<std::string>{"bodies.csv", "case_resolved.toml", "contacts.csv", "series.csv",
-                                                    "summary.json"}));
+  // The four files of SPEC 4, the case as run, and (added, SPEC 4 allows more
+  // files) the last checkpoint and the VTK frames; no temporary left.
+  EXPECT_EQ(entries(out), (std::vector<std::string>{"bodies.csv", "case_resolved.toml", "checkpoint.bin",
+                                                    "contacts.csv", "series.csv", "summary.json", "vtk"}));
 
   // bodies.csv
   EXPECT_EQ(first_line(out / "bodies.csv"), kBodiesHeader);
@@ -211,7 +213,9 @@ TEST(cli_outputs, SetStageStepsAndOutputEvery) {
   // Re-running into the same folder replaces the files.
   run_ok(case_path("stack.toml"), tmp / "out", tmp.path(), {"--set", "stage.0.steps=5"});
   EXPECT_EQ(read_csv(tmp / "out" / "series.csv").size(), 5u);
-  EXPECT_EQ(entries(tmp / "out").size(), 5u);
+  EXPECT_EQ(entries(tmp / "out").size(), 7u);  // the files of StackWritesTheFourFiles, no temporary
+  EXPECT_EQ(entries(tmp / "out" / "vtk"),
+            (std::vector<std::string>{"contacts.pvd", "contacts_5.vtp", "disks.pvd", "disks_5.vtp"}));
 }
 
 TEST(cli_outputs, UndefinedQuantitiesAreEmpty) {
@@ -237,12 +241,16 @@ TEST(cli_outputs, CreatesNestedOutputFolder) {
   EXPECT_TRUE(fs::exists(tmp / "a" / "b" / "c" / "summary.json"));
 }
 
+// Every example runs: the short ones to their end, the long ones (the
+// protocol on hundreds of disks, minutes) for their first 300 steps, stopped
+// as by a kill (--stop-after-steps), which leaves a checkpoint to resume from.
 TEST(cli_outputs, ExamplesRun) {
   for (const auto& e : fs::directory_iterator(fs::path(CEMCD_SOURCE_DIR) / "examples")) {
     if (e.path().extension() != ".toml") continue;
     TempDir tmp;
     SCOPED_TRACE(e.path().string());
-    run_ok(e.path(), tmp / "out", tmp.path());
+    run_ok(e.path(), tmp / "out", tmp.path(), {"--stop-after-steps", "300"});
+    EXPECT_TRUE(fs::exists(tmp / "out" / "summary.json") || fs::exists(tmp / "out" / "checkpoint.bin"));
   }
 }
 

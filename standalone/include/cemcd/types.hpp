@@ -56,7 +56,7 @@ struct SolverSettings {
   double tol_max = 1e-4;  // NLGS convergence: largest impulse change / mean impulse, dimensionless
   int max_iter = 2000;    // NLGS sweeps per step, cap (reaching it is reported, never silent)
   int check_every = 5;    // NLGS sweeps between two convergence checks
-  double relax = 1.5;     // NLGS over-relaxation factor, in (0, 2); 1 = plain Gauss-Seidel, dimensionless
+  double relax = 1.0;     // NLGS over-relaxation of sticking updates, in (0, 2); 1 = plain Gauss-Seidel (see README: >1 fails on some indeterminate bonded systems), dimensionless
   double verlet_margin = 0.1;  // neighbour-list margin / smallest diameter, dimensionless
 };
 

@@ -1,0 +1,255 @@
+#include "checkpoint.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <system_error>
+#include <type_traits>
+
+#include <fmt/format.h>
+
+#include "binary_io.hpp"
+
+namespace cemcd::cli {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'E', 'M', 'C', 'D', 'C', 'K', 'P'};
+constexpr char kTrailer[8] = {'C', 'K', 'P', 'T', '.', 'E', 'N', 'D'};
+constexpr std::uint32_t kByteOrder = 0x01020304u;
+
+// Every saved struct is listed field by field below, once, for writing and
+// reading alike. The sizes guard against a field added to a core struct and
+// forgotten here: when one fails, add the field to its fields() and bump
+// kCheckpointVersion.
+#if defined(__x86_64__) || defined(__aarch64__)
+static_assert(sizeof(Vec2) == 16);
+static_assert(sizeof(Wall) == 48);
+static_assert(sizeof(ContactLaw) == 32);
+static_assert(sizeof(BondKinetics) == 24);
+static_assert(sizeof(SolverSettings) == 48);
+static_assert(sizeof(SolverBody) == 56);
+static_assert(sizeof(ExternalLoad) == 32);
+static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
+static_assert(sizeof(Contact) == 56);
+static_assert(sizeof(Counters) == 64);
+static_assert(sizeof(StageProgress) == 144);
+static_assert(sizeof(ProtocolState) == 1);
+static_assert(sizeof(ShearSample) == 40);
+#endif
+
+template <class T> struct is_vector : std::false_type {};
+template <class T> struct is_vector<std::vector<T>> : std::true_type {};
+template <class T> struct is_optional : std::false_type {};
+template <class T> struct is_optional<std::optional<T>> : std::true_type {};
+
+// --- the fields of each saved struct ---
+template <class A> void fields(A& a, Vec2& v) { a(v.x); a(v.y); }
+template <class A> void fields(A& a, Wall& w) {
+  a(w.present); a(w.y); a(w.x_shift); a(w.mode); a(w.sigma); a(w.mass);
+}
+template <class A> void fields(A& a, ContactLaw& l) { a(l.h); a(l.sigma_a); a(l.mu_s); a(l.mu_r); }
+template <class A> void fields(A& a, BondKinetics& k) { a(k.delta_c); a(k.omega); a(k.creation); }
+template <class A> void fields(A& a, SolverSettings& s) {
+  a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin);
+}
+template <class A> void fields(A& a, SolverBody& b) {
+  a(b.vx); a(b.vy); a(b.w); a(b.imx); a(b.imy); a(b.iI); a(b.r);
+}
+template <class A> void fields(A& a, ExternalLoad& l) { a(l.body); a(l.fx); a(l.fy); a(l.torque); }
+template <class A> void fields(A& a, Disks& d) {
+  a(d.id); a(d.x); a(d.y); a(d.theta); a(d.r); a(d.flags); a(d.solver); a(d.loads);
+}
+template <class A> void fields(A& a, Contact& c) {
+  a(c.i); a(c.j); a(c.shift); a(c.bonded); a(c.anchor); a(c.pad); a(c.point_b); a(c.ref_a); a(c.impulse);
+}
+template <class A> void fields(A& a, Counters& c) {
+  a(c.step); a(c.time); a(c.drift); a(c.rebuilds); a(c.bonds_formed); a(c.bonds_broken);
+  a(c.unconverged_steps); a(c.next_reorder);
+}
+template <class A> void fields(A& a, WorldState& s) {
+  a(s.gravity); a(s.density); a(s.periodic); a(s.width); a(s.bottom); a(s.top); a(s.bonded_law);
+  a(s.unbonded_law); a(s.kinetics); a(s.solver); a(s.disks); a(s.contacts); a(s.counters);
+}
+template <class A> void fields(A& a, StageProgress& p) {
+  a(p.kind); a(p.steps); a(p.time0); a(p.dt); a(p.sigma_wall); a(p.v_ref); a(p.ke0); a(p.calm_steps);
+  a(p.done); a(p.timed_out); a(p.height0); a(p.x_shift0); a(p.v_wall); a(p.attached); a(p.x_start);
+  a(p.y_start);
+}
+template <class A> void fields(A& a, ProtocolState& p) { a(p.test_started); }
+template <class A> void fields(A& a, ShearSample& s) { a(s.gamma); a(s.eps_p); a(s.eps_q); a(s.p_star); a(s.q_star); }
+template <class A> void fields(A& a, StepTally& t) {
+  a(t.steps); a(t.unconverged_steps); a(t.max_iterations); a(t.sum_iterations);
+}
+template <class A> void fields(A& a, LastStep& l) {
+  a(l.iterations); a(l.residual_qm); a(l.residual_max); a(l.converged); a(l.wall_force_y);
+}
+template <class A> void fields(A& a, VtkFrame& f) { a(f.step); a(f.time_s); }
+template <class A> void fields(A& a, RunBook& b) {
+  a(b.stage_index); a(b.stage_begun); a(b.stage_steps_done); a(b.stage_time0_s);
+  a(b.tally); a(b.warnings_printed); a(b.y_wall0_m); a(b.bonds_at_start); a(b.last);
+  a(b.protocol); a(b.progress); a(b.next_row_k); a(b.next_profile_k); a(b.history);
+  a(b.series_rows); a(b.profile_rows); a(b.series_bytes); a(b.profile_bytes); a(b.vtk_frames);
+  a(b.stage_records);
+}
+
+class Saver {
+ public:
+  template <class T>
+  void operator()(const T& v) {
+    if constexpr (std::is_same_v<T, bool>) {
+      w_.put_bool(v);
+    } else if constexpr (std::is_enum_v<T>) {
+      w_.put(static_cast<std::underlying_type_t<T>>(v));
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      w_.put(v);
+    } else if constexpr (std::is_array_v<T>) {
+      for (const auto& e : v) (*this)(e);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      w_.put_string(v);
+    } else if constexpr (is_optional<T>::value) {
+      w_.put_bool(v.has_value());
+      if (v) (*this)(*v);
+    } else if constexpr (is_vector<T>::value) {
+      using E = typename T::value_type;
+      if constexpr (std::is_arithmetic_v<E> && !std::is_same_v<E, bool>) {
+        w_.put_numbers(v);
+      } else {
+        w_.put<std::uint64_t>(v.size());
+        for (const E& e : v) (*this)(e);
+      }
+    } else {
+      fields(*this, const_cast<T&>(v));  // fields() only reads through a Saver
+    }
+  }
+  ByteWriter& writer() { return w_; }
+
+ private:
+  ByteWriter w_;
+};
+
+class Loader {
+ public:
+  explicit Loader(ByteReader& r) : r_(r) {}
+  template <class T>
+  void operator()(T& v) {
+    if constexpr (std::is_same_v<T, bool>) {
+      v = r_.get_bool();
+    } else if constexpr (std::is_enum_v<T>) {
+      v = static_cast<T>(r_.get<std::underlying_type_t<T>>());
+    } else if constexpr (std::is_arithmetic_v<T>) {
+      v = r_.get<T>();
+    } else if constexpr (std::is_array_v<T>) {
+      for (auto& e : v) (*this)(e);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      v = r_.get_string();
+    } else if constexpr (is_optional<T>::value) {
+      if (r_.get_bool()) {
+        v.emplace();
+        (*this)(*v);
+      } else {
+        v.reset();
+      }
+    } else if constexpr (is_vector<T>::value) {
+      using E = typename T::value_type;
+      if constexpr (std::is_arithmetic_v<E> && !std::is_same_v<E, bool>) {
+        v = r_.get_numbers<E>();
+      } else {
+        v.assign(r_.count(1), E{});
+        for (E& e : v) (*this)(e);
+      }
+    } else {
+      fields(*this, v);
+    }
+  }
+
+ private:
+  ByteReader& r_;
+};
+
+}  // namespace
+
+std::uint64_t case_hash(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string encode_checkpoint(std::uint64_t hash, const WorldState& world, const RunBook& book) {
+  Saver payload;
+  payload(world);
+  payload(book);
+  ByteWriter out;
+  out.put_bytes(kMagic, sizeof kMagic);
+  out.put(kCheckpointVersion);
+  out.put(kByteOrder);
+  out.put(hash);
+  out.put<std::uint64_t>(payload.writer().bytes().size());
+  out.bytes() += payload.writer().bytes();
+  out.put_bytes(kTrailer, sizeof kTrailer);
+  return std::move(out.bytes());
+}
+
+Checkpoint decode_checkpoint(const std::string& bytes) {
+  const std::size_t header = sizeof kMagic + 4 + 4 + 8 + 8;
+  if (bytes.size() < header + sizeof kTrailer || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw CheckpointError("not a cemcd checkpoint (no CEMCDCKP header)");
+  try {
+    ByteReader head(bytes, sizeof kMagic, header);
+    const auto version = head.get<std::uint32_t>();
+    if (version != kCheckpointVersion)
+      throw CheckpointError(fmt::format("checkpoint format version {}, this cemcd reads version {}", version,
+                                        kCheckpointVersion));
+    if (head.get<std::uint32_t>() != kByteOrder)
+      throw CheckpointError("the checkpoint was written on a machine of another byte order");
+    Checkpoint c;
+    c.case_hash = head.get<std::uint64_t>();
+    const auto size = head.get<std::uint64_t>();
+    if (size != bytes.size() - header - sizeof kTrailer ||
+        std::memcmp(bytes.data() + header + size, kTrailer, sizeof kTrailer) != 0)
+      throw CheckpointError("the checkpoint is truncated or has trailing bytes");
+    ByteReader body(bytes, header, header + size);
+    Loader load(body);
+    load(c.world);
+    load(c.book);
+    if (!body.at_end()) throw CheckpointError("the checkpoint holds more than its format (damaged?)");
+    return c;
+  } catch (const CheckpointError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw CheckpointError(fmt::format("damaged checkpoint ({})", e.what()));
+  }
+}
+
+void write_checkpoint(const fs::path& path, std::uint64_t hash, const WorldState& world, const RunBook& book) {
+  const std::string bytes = encode_checkpoint(hash, world, book);
+  const fs::path temp = path.string() + ".tmp";
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(fmt::format("cannot write {} ({})", temp.string(), std::strerror(errno)));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (out.fail()) throw std::runtime_error(fmt::format("cannot write {} (write error)", temp.string()));
+  }
+  std::error_code ec;
+  fs::rename(temp, path, ec);
+  if (ec)
+    throw std::runtime_error(fmt::format("cannot rename {} to {} ({})", temp.string(), path.string(), ec.message()));
+}
+
+Checkpoint read_checkpoint(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CheckpointError(fmt::format("cannot read {} ({})", path.string(), std::strerror(errno)));
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw CheckpointError(fmt::format("cannot read {} (read error)", path.string()));
+  return decode_checkpoint(s.str());
+}
+
+}  // namespace cemcd::cli

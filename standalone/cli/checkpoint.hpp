@@ -1,0 +1,50 @@
+// checkpoint.bin: everything a run needs to continue bit for bit where it
+// was (`cemcd run CASE --out DIR --resume`): the world's complete state
+// (cemcd::WorldState, every vector and scalar) and the run's bookkeeping
+// (RunBook), with a hash of the resolved case it belongs to.
+//
+// Format (version 1, little-endian, no padding bytes; see checkpoint.cpp):
+//   "CEMCDCKP"  u32 version  u32 0x01020304 (byte order)  u64 case hash
+//   u64 payload bytes, payload: WorldState then RunBook, field by field
+//   (a vector: u64 count then its elements; a string: u64 length then bytes)
+//   "CKPT.END"
+// Written to checkpoint.bin.tmp and renamed: a kill leaves the previous
+// checkpoint or the new one, never half of one.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "cemcd/state.hpp"
+#include "run_book.hpp"
+
+namespace cemcd::cli {
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct Checkpoint {
+  std::uint64_t case_hash = 0;  // case_hash() of the resolved case
+  WorldState world;
+  RunBook book;
+};
+
+// A checkpoint that cannot be read (missing, truncated, another format).
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// 64-bit FNV-1a of the resolved case text (the case with its overrides).
+std::uint64_t case_hash(const std::string& resolved_toml);
+
+std::string encode_checkpoint(std::uint64_t case_hash, const WorldState& world, const RunBook& book);
+Checkpoint decode_checkpoint(const std::string& bytes);  // throws CheckpointError
+
+// Atomic: PATH.tmp, then renamed. Throws std::runtime_error on I/O failure.
+void write_checkpoint(const std::filesystem::path& path, std::uint64_t case_hash, const WorldState& world,
+                      const RunBook& book);
+Checkpoint read_checkpoint(const std::filesystem::path& path);  // throws CheckpointError
+
+}  // namespace cemcd::cli

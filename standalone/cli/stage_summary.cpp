@@ -1,0 +1,165 @@
+#include "stage_summary.hpp"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "cemcd/protocol.hpp"
+
+namespace cemcd::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+template <class T>
+ordered_json quantity(const T& value, const char* unit) {
+  return ordered_json{{"value", value}, {"unit", unit}};
+}
+ordered_json quantity(const std::optional<double>& value, const char* unit) {
+  return ordered_json{{"value", value ? ordered_json(*value) : ordered_json(nullptr)}, {"unit", unit}};
+}
+ordered_json quantity_if(bool defined, double value, const char* unit) {
+  return quantity(defined ? std::optional<double>(value) : std::nullopt, unit);
+}
+
+const char* const kBandNote =
+    "H = (y_90 - y_10) / 0.8, with y_10 and y_90 the heights where the profile of the mean horizontal "
+    "displacement since the shear start, <x>(y) / x_wall, by layers of height layer_height (profile.csv), "
+    "first reaches 0.1 and 0.9 (linear between layer centres, 0 at the bottom wall, 1 at the top); the band "
+    "is the slab of height H centred on (y_10 + y_90) / 2, clipped to the sample; a homogeneous shear gives "
+    "H = the sample height";
+
+ordered_json common(const World& world, const StageEnd& e) {
+  const Observation& f = e.final_state;
+  ordered_json j;
+  j["index"] = e.index;
+  j["kind"] = e.stage->kind;
+  j["steps"] = quantity(e.steps, "dimensionless");
+  j["end_step"] = quantity(world.step_index(), "dimensionless");
+  j["end_time"] = quantity(world.time(), "s");
+  j["time"] = quantity(world.time() - e.time0_s, "s");
+  j["dt"] = quantity(world.state().solver.dt, "s");
+  j["void_ratio"] = quantity(f.void_ratio, "dimensionless");
+  j["p_star"] = quantity(f.p_star, "dimensionless");
+  j["q_star"] = quantity(f.q_star, "dimensionless");
+  j["kappa"] = quantity(f.kappa, "dimensionless");
+  j["coordination"] = quantity(f.coordination, "dimensionless");
+  j["n_contacts"] = quantity(f.n_contacts, "dimensionless");
+  j["n_bonded"] = quantity(f.n_bonded, "dimensionless");
+  j["y_wall"] = quantity(f.y_wall_m, "m");
+  return j;
+}
+
+void protocol_common(ordered_json& j, const StageEnd& e, const CaseDef& def, const StageProgress& p) {
+  j["sigma_star"] = quantity(e.stage->spec.sigma_star, "dimensionless");
+  j["sigma_wall"] = quantity(p.sigma_wall, "Pa");
+  j["v_ref"] = quantity(p.v_ref, "m/s");
+  j["stress_scale"] = quantity(def.stress_scale_pa, "Pa");
+  j["timed_out"] = p.timed_out;
+  j["criterion_met"] = p.done && !p.timed_out;
+  j["max_time"] = quantity_if(std::isfinite(e.stage->spec.max_time), e.stage->spec.max_time, "s");
+}
+
+}  // namespace
+
+Equilibrium equilibrium_figures(const World& world, const StageProgress& p, double wall_force_y) {
+  const WorldState& s = world.state();
+  const Disks& d = s.disks;
+  double mass = 0.0;
+  for (std::size_t k = 0; k < d.size(); ++k) {
+    if (d.flags[k] & (kFixed | kOnBottomWall | kOnTopWall)) continue;
+    mass += s.density * M_PI * d.r[k] * d.r[k];
+  }
+  const double rms = mass > 0.0 ? std::sqrt(2.0 * world.kinetic_energy() / mass) : 0.0;
+  const double sigma_ref = p.v_ref * p.v_ref * s.density;
+  Equilibrium e;
+  e.rms_speed_ratio = rms / p.v_ref;
+  e.wall_speed_ratio = std::abs(world.top_wall_vy()) / p.v_ref;
+  e.force_ratio = std::abs(wall_force_y - p.sigma_wall * s.width) / (sigma_ref * s.width);
+  return e;
+}
+
+std::string steps_stage_record(const World& world, const StageEnd& end) { return common(world, end).dump(); }
+
+std::string protocol_stage_record(const World& world, const StageEnd& end, const CaseDef& def,
+                                  const StageProgress& p) {
+  ordered_json j = common(world, end);
+  protocol_common(j, end, def, p);
+  const StageSpec& spec = end.stage->spec;
+  if (p.kind == StageKind::Aggregate) {
+    const double ke = world.kinetic_energy();
+    j["kinetic_energy_start"] = quantity(p.ke0, "J/m");
+    j["kinetic_energy"] = quantity(ke, "J/m");
+    j["kinetic_energy_ratio"] = quantity_if(p.ke0 > 0.0, ke / p.ke0, "dimensionless");
+    j["ke_ratio"] = quantity(spec.ke_ratio, "dimensionless");
+  } else {
+    const Equilibrium e = equilibrium_figures(world, p, end.final_state.wall_force_y.value_or(0.0));
+    ordered_json eq;
+    eq["rms_speed_ratio"] = quantity(e.rms_speed_ratio, "dimensionless");
+    eq["wall_speed_ratio"] = quantity(e.wall_speed_ratio, "dimensionless");
+    eq["force_ratio"] = quantity(e.force_ratio, "dimensionless");
+    eq["calm_steps"] = quantity(p.calm_steps, "dimensionless");
+    eq["speed_tol"] = quantity(spec.speed_tol, "dimensionless");
+    eq["force_tol"] = quantity(spec.force_tol, "dimensionless");
+    eq["window_steps"] = quantity(spec.window_steps, "dimensionless");
+    j["equilibrium"] = std::move(eq);
+    j["eps_p"] = quantity(end.final_state.eps_p, "dimensionless");
+  }
+  return j.dump();
+}
+
+std::string shear_stage_record(const World& world, const StageEnd& end, const CaseDef& def,
+                               const StageProgress& p, const ShearEnd& shear) {
+  ordered_json j = common(world, end);
+  protocol_common(j, end, def, p);
+  const StageSpec& spec = end.stage->spec;
+  const Observation& f = end.final_state;
+  j["gamma"] = quantity(f.gamma, "dimensionless");
+  j["gamma_max"] = quantity(spec.gamma_max, "dimensionless");
+  j["eps_p"] = quantity(f.eps_p, "dimensionless");
+  j["eps_q"] = quantity(f.eps_q, "dimensionless");
+  j["v_wall"] = quantity(p.v_wall, "m/s");
+  j["attached_disks"] = quantity(p.attached, "dimensionless");
+
+  const std::vector<ShearSample>& h = *shear.history;
+  const YieldPoint y = find_yield(h);
+  j["peak_q_star"] = quantity_if(y.found, y.q_star, "dimensionless");
+  j["peak_p_star"] = quantity_if(y.found, y.p_star, "dimensionless");
+  j["peak_eps_q"] = quantity_if(y.found, y.eps_q, "dimensionless");
+  j["peak_eps_p"] = quantity_if(y.found, y.eps_p, "dimensionless");
+  j["peak_gamma"] = quantity_if(y.found, y.gamma, "dimensionless");
+  j["d_eps_p"] = quantity_if(y.found, y.d_eps_p, "dimensionless");
+  j["d_eps_q"] = quantity_if(y.found, y.d_eps_q, "dimensionless");
+  j["dilatancy_angle"] = quantity_if(y.found && y.d_eps_q != 0.0, y.psi_deg, "degrees");
+  j["yield_note"] =
+      "yield = peak of q* against eps_q over the stage's series rows; (d_eps_p, d_eps_q) over [peak, peak + 0.005 "
+      "of eps_q]; psi = asin(-d_eps_p / d_eps_q) (compression positive, so psi > 0 is dilation)";
+
+  const double gamma_from = 0.6 * spec.gamma_max;
+  const SteadyState ss = steady_state(h, gamma_from);
+  j["steady_gamma_from"] = quantity(gamma_from, "dimensionless");
+  j["steady_samples"] = quantity(ss.samples, "dimensionless");
+  j["steady_q_star"] = quantity_if(ss.found, ss.q_star, "dimensionless");
+  j["steady_p_star"] = quantity_if(ss.found, ss.p_star, "dimensionless");
+  j["steady_ratio"] = quantity_if(ss.found, ss.ratio, "dimensionless");
+  j["steady_q_star_std"] = quantity_if(ss.found, ss.q_star_std, "dimensionless");
+
+  const Band& b = shear.band;
+  const double d = def.laws.d_mean;
+  j["band_thickness_d"] = quantity_if(b.valid, b.thickness / d, "dimensionless");
+  j["band_thickness"] = quantity_if(b.valid, b.thickness, "m");
+  j["band_y_lo"] = quantity_if(b.valid, b.y_lo, "m");
+  j["band_y_hi"] = quantity_if(b.valid, b.y_hi, "m");
+  j["band_void_ratio"] = quantity_if(b.valid, shear.band_stats.void_ratio, "dimensionless");
+  j["band_kappa"] = quantity_if(b.valid, shear.band_stats.kappa, "dimensionless");
+  j["layer_height"] = quantity(shear.layer_height_m, "m");
+  j["band_note"] = kBandNote;
+  const double height = f.y_wall_m.value_or(0.0);
+  j["inertia_number"] = quantity(
+      inertia_number(p.v_wall, b.valid ? b.thickness : height, d, p.sigma_wall, world.state().density),
+      "dimensionless");
+  j["inertia_note"] = "I = v_wall / H * <d> / sqrt(|sigma_wall| / rho), H the final band thickness";
+  return j.dump();
+}
+
+}  // namespace cemcd::cli

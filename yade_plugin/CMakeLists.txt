@@ -1,0 +1,28 @@
+# The cemcd YADE plugin: libcemcd_yade.so = the YADE classes (src/CemcdYade.*)
+# + the glue (src/bridge.*) + the standalone core's own sources, compiled
+# here (no second copy of any solver code). Configure INSIDE the chroot:
+#   scripts/yade/build_plugin.sh yade_plugin
+cmake_minimum_required(VERSION 3.16)
+project(cemcd_yade CXX)
+include(${CMAKE_CURRENT_LIST_DIR}/yade_flags.cmake)
+
+set(CEMCD_ROOT "${CMAKE_CURRENT_LIST_DIR}/..")
+file(GLOB CEMCD_CORE_SOURCES CONFIGURE_DEPENDS "${CEMCD_ROOT}/standalone/src/*.cpp")
+
+# The core and the glue need no YADE header: compiled with the standalone
+# build's flags (-O2 -DNDEBUG, no -fopenmp, no YADE defines), so that the
+# plugin computes what the host's `cemcd` computes. -ffp-contract=off: no FMA
+# contraction (x86-64's baseline has no FMA anyway; this keeps it so if
+# someone adds -march flags).
+add_library(cemcd_core_yade OBJECT ${CEMCD_CORE_SOURCES} src/bridge.cpp)
+target_include_directories(cemcd_core_yade PUBLIC "${CEMCD_ROOT}/standalone/include"
+                                           PRIVATE "${CEMCD_ROOT}/standalone/src")
+target_compile_options(cemcd_core_yade PRIVATE -O2 -ffp-contract=off -Wall -Wextra)
+target_compile_definitions(cemcd_core_yade PRIVATE NDEBUG)
+set_target_properties(cemcd_core_yade PROPERTIES
+    CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+
+cemcd_add_yade_plugin(cemcd_yade src/CemcdYade.cpp)
+target_include_directories(cemcd_yade PRIVATE src)
+target_link_libraries(cemcd_yade PRIVATE cemcd_core_yade)
+install(TARGETS cemcd_yade LIBRARY DESTINATION .)

@@ -1,0 +1,804 @@
+// CemcdEngine and friends: YADE scene <-> cemcd::World. No solver code here:
+// every step, bond rule, stage criterion and measurement is the core's.
+#include "CemcdYade.hpp"
+
+#include <core/Body.hpp>
+#include <core/BodyContainer.hpp>
+#include <core/Interaction.hpp>
+#include <core/InteractionContainer.hpp>
+#include <core/Omega.hpp>
+#include <core/State.hpp>
+#include <pkg/common/Box.hpp>
+#include <pkg/common/Sphere.hpp>
+#include <pkg/dem/ScGeom.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "bridge.hpp"
+#include "cemcd/measure.hpp"
+#include "cemcd/protocol.hpp"
+#include "cemcd/sample.hpp"
+#include "cemcd/world.hpp"
+
+namespace yade {
+
+YADE_PLUGIN((CemcdMat)(CemcdPhys)(Ip2_CemcdMat_CemcdMat_CemcdPhys)(CemcdEngine));
+
+namespace py = ::boost::python;
+using cemcd::yade_bridge::EngineSnapshot;
+
+struct CemcdEngineImpl {
+	std::unique_ptr<cemcd::World> world;
+	bool                          stage_active = false;
+	cemcd::StageSpec              spec;
+	cemcd::StageProgress          progress;
+	cemcd::ProtocolState          protocol;
+	cemcd::ProtocolLaws           laws;
+	double                        ref_height  = 0.0; // strain reference of rows outside a stage
+	double                        ref_x_shift = 0.0;
+	shared_ptr<CemcdMat>          mat; // the disks' material (parameters read every step)
+	bool                          stress_mode_applied = false;
+};
+
+namespace {
+
+	[[noreturn]] void fail(const std::string& what) { throw std::runtime_error("CemcdEngine: " + what); }
+
+	cemcd::BondCreation creation_from(const std::string& s)
+	{
+		if (s == "never") return cemcd::BondCreation::Never;
+		if (s == "touching") return cemcd::BondCreation::Touching;
+		if (s == "always") return cemcd::BondCreation::Always;
+		fail("bondCreation must be 'never', 'touching' or 'always' (got '" + s + "')");
+	}
+	const char* creation_name(cemcd::BondCreation c)
+	{
+		switch (c) {
+			case cemcd::BondCreation::Never: return "never";
+			case cemcd::BondCreation::Touching: return "touching";
+			case cemcd::BondCreation::Always: return "always";
+		}
+		return "touching";
+	}
+
+	// The protocol's three laws from the material (paper Table I).
+	cemcd::ProtocolLaws laws_of(const CemcdMat& m, Real stressScale, Real dMean)
+	{
+		cemcd::ProtocolLaws L;
+		L.construction = cemcd::ContactLaw { m.h, m.sigma_a, m.mu_s, m.construction_mu_r };
+		L.initial      = cemcd::ContactLaw { m.h, m.sigma_a, m.mu_s, m.mu_r };
+		L.residual     = cemcd::ContactLaw { m.residual_h, m.residual_sigma_a, m.residual_mu_s, m.residual_mu_r };
+		L.stress_scale = stressScale;
+		L.d_mean       = dMean;
+		return L;
+	}
+
+	void laws_for_set(const std::string& set, const cemcd::ProtocolLaws& L, cemcd::ContactLaw& bonded, cemcd::ContactLaw& unbonded)
+	{
+		if (set == "single") {
+			bonded = unbonded = L.initial;
+		} else if (set == "construction") {
+			bonded = unbonded = L.construction;
+		} else if (set == "test") {
+			bonded   = L.initial;
+			unbonded = L.residual;
+		} else
+			fail("lawSet must be 'single', 'construction' or 'test' (got '" + set + "')");
+	}
+
+	bool same_law(const cemcd::ContactLaw& a, const cemcd::ContactLaw& b)
+	{
+		return a.h == b.h && a.sigma_a == b.sigma_a && a.mu_s == b.mu_s && a.mu_r == b.mu_r;
+	}
+
+	cemcd::StageKind stage_from(const std::string& s)
+	{
+		if (s == "aggregate") return cemcd::StageKind::Aggregate;
+		if (s == "densify") return cemcd::StageKind::Densify;
+		if (s == "confine") return cemcd::StageKind::Confine;
+		if (s == "shear") return cemcd::StageKind::Shear;
+		fail("stage kind must be 'aggregate', 'densify', 'confine' or 'shear' (got '" + s + "')");
+	}
+
+	// Rotation angle about z of an orientation (2D bodies rotate about z only).
+	double angle_z(const Quaternionr& q) { return 2.0 * std::atan2(q.z(), q.w()); }
+
+	bool is_box(const shared_ptr<Body>& b) { return b && b->shape && dynamic_cast<Box*>(b->shape.get()); }
+
+	Real box_half_y(const Body& b) { return static_cast<Box*>(b.shape.get())->extents[1]; }
+
+	double nan() { return std::numeric_limits<double>::quiet_NaN(); }
+
+} // namespace
+
+void Ip2_CemcdMat_CemcdMat_CemcdPhys::go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>& I)
+{
+	if (I->phys) return;
+	auto p = shared_ptr<CemcdPhys>(new CemcdPhys());
+	if (auto* g = dynamic_cast<GenericSpheresContact*>(I->geom.get())) {
+		const Real r1 = g->refR1 > 0 ? g->refR1 : g->refR2;
+		const Real r2 = g->refR2 > 0 ? g->refR2 : g->refR1;
+		p->l          = r1 + r2; // mean diameter; a wall (refR <= 0): the disk's diameter
+	}
+	I->phys = p;
+}
+
+CemcdEngine::~CemcdEngine() = default;
+
+void CemcdEngine::ensureScene()
+{
+	if (!scene) scene = Omega::instance().getScene().get();
+	if (!impl_) impl_ = std::make_shared<CemcdEngineImpl>();
+}
+
+// The World exists (built now if needed) and its material is known (after
+// O.load the material object comes back with the bodies).
+void CemcdEngine::ensureWorld()
+{
+	ensureScene();
+	if (!impl_->world) {
+		build();
+		return;
+	}
+	if (!impl_->mat) {
+		if (diskBodies.empty() || !Body::byId(diskBodies[0], scene)) fail("the disks' bodies are gone");
+		impl_->mat = YADE_PTR_DYN_CAST<CemcdMat>(Body::byId(diskBodies[0], scene)->material);
+		if (!impl_->mat) fail("disk body " + std::to_string(diskBodies[0]) + " has no CemcdMat");
+	}
+}
+
+// ---------------------------------------------------------------- build ----
+void CemcdEngine::build()
+{
+	ensureScene();
+	CemcdEngineImpl& m = *impl_;
+	cemcd::WorldDef  def;
+	std::vector<int> ids;
+	shared_ptr<CemcdMat> mat;
+	scene->forces.sync(); // updates the container's sizes: permanent forces set from Python read 0 before
+	const bool           perm = scene->forces.getPermForceUsed();
+	for (const auto& b : *scene->bodies) {
+		if (!b || !b->shape || !b->material) continue;
+		auto* sph = dynamic_cast<Sphere*>(b->shape.get());
+		if (!sph) continue;
+		auto bm = YADE_PTR_DYN_CAST<CemcdMat>(b->material);
+		if (!bm) continue;
+		if (mask != 0 && (b->groupMask & mask) == 0) continue;
+		if (!mat) mat = bm;
+		else if (bm != mat) {
+			const CemcdMat& a = *mat;
+			const CemcdMat& c = *bm;
+			if (a.h != c.h || a.sigma_a != c.sigma_a || a.mu_s != c.mu_s || a.mu_r != c.mu_r || a.delta_c != c.delta_c || a.omega != c.omega
+			    || a.residual_h != c.residual_h || a.residual_sigma_a != c.residual_sigma_a || a.residual_mu_s != c.residual_mu_s
+			    || a.residual_mu_r != c.residual_mu_r || a.construction_mu_r != c.construction_mu_r || a.density != c.density)
+				fail("all disks must share one CemcdMat parameter set (body " + std::to_string(b->id) + " differs)");
+		}
+		const State&   st = *b->state;
+		cemcd::DiskDef d;
+		d.x       = st.pos[0];
+		d.y       = st.pos[1];
+		d.r       = sph->radius;
+		d.theta   = angle_z(st.ori);
+		d.vx      = st.vel[0];
+		d.vy      = st.vel[1];
+		d.w       = st.angVel[2];
+		const unsigned planar = State::DOF_X | State::DOF_Y | State::DOF_RZ;
+		d.fixed   = !b->isDynamic() || (st.blockedDOFs & planar) == planar;
+		if (perm) {
+			const Vector3r f = scene->forces.getPermForce(b->id);
+			const Vector3r t = scene->forces.getPermTorque(b->id);
+			d.fx             = f[0];
+			d.fy             = f[1];
+			d.torque         = t[2];
+		}
+		def.disks.push_back(d);
+		ids.push_back(b->id);
+	}
+	if (!mat) fail("no disks: no Sphere body has a CemcdMat material" + std::string(mask ? " (within mask)" : ""));
+	m.mat = mat;
+
+	// Walls: explicit y, explicit body ids, or the lowest / highest Box.
+	int bottomId = bottomWallId, topId = topWallId;
+	if (bottomId < 0 && topId < 0 && std::isnan(bottomWall) && std::isnan(topWall)) {
+		for (const auto& b : *scene->bodies) {
+			if (!is_box(b)) continue;
+			if (bottomId < 0 || b->state->pos[1] < Body::byId(bottomId, scene)->state->pos[1]) bottomId = b->id;
+			if (topId < 0 || b->state->pos[1] > Body::byId(topId, scene)->state->pos[1]) topId = b->id;
+		}
+		if (bottomId == topId && bottomId >= 0) {
+			// One box: a bottom wall if it lies below the disks, else a top wall.
+			if (Body::byId(bottomId, scene)->state->pos[1] < def.disks.front().y) topId = -1;
+			else
+				bottomId = -1;
+		}
+	}
+	auto wall_body = [&](int id, const char* what) -> const Body& {
+		if (id < 0 || id >= (int)scene->bodies->size() || !Body::byId(id, scene))
+			fail(std::string(what) + ": no body with id " + std::to_string(id));
+		const Body& b = *Body::byId(id, scene);
+		if (!dynamic_cast<Box*>(b.shape.get())) fail(std::string(what) + ": body " + std::to_string(id) + " is not a Box");
+		return b;
+	};
+	if (!std::isnan(bottomWall)) def.bottom_wall = bottomWall;
+	else if (bottomId >= 0) {
+		const Body& b   = wall_body(bottomId, "bottomWallId");
+		def.bottom_wall = b.state->pos[1] + box_half_y(b);
+	}
+	if (!std::isnan(topWall)) def.top_wall = topWall;
+	else if (topId >= 0) {
+		const Body& b = wall_body(topId, "topWallId");
+		def.top_wall  = b.state->pos[1] - box_half_y(b);
+	}
+	bottomWallId = bottomId;
+	topWallId    = topId;
+	topWallX0    = topId >= 0 ? Body::byId(topId, scene)->state->pos[0] : 0.0;
+
+	if (periodicWidth > 0) def.periodic_width = periodicWidth;
+	else if (scene->isPeriodic)
+		def.periodic_width = scene->cell->getSize()[0];
+	if (!std::isnan(topWallMass)) def.top_wall_mass = topWallMass;
+
+	def.density = mat->density;
+	def.gravity = cemcd::Vec2 { gravity[0], gravity[1] };
+	m.laws      = laws_of(*mat, stressScale, dMean);
+	laws_for_set(lawSet, m.laws, def.bonded_law, def.unbonded_law);
+	def.kinetics.delta_c      = mat->delta_c;
+	def.kinetics.omega        = mat->omega;
+	def.kinetics.creation     = creation_from(bondCreation);
+	def.solver.dt             = scene->dt;
+	def.solver.tol            = tol;
+	def.solver.tol_max        = tolMax;
+	def.solver.max_iter       = maxIter;
+	def.solver.check_every    = checkEvery;
+	def.solver.relax          = relax;
+	def.solver.verlet_margin  = verletMargin;
+
+	try {
+		m.world = std::make_unique<cemcd::World>(def);
+	} catch (const cemcd::InputError& e) {
+		// The core names disks by their index k among the engine's spheres.
+		std::string msg = e.what();
+		if (e.key().rfind("disk[", 0) == 0) {
+			const std::size_t k = std::strtoul(e.key().c_str() + 5, nullptr, 10);
+			if (k < ids.size()) msg += " (disk " + std::to_string(k) + " is body " + std::to_string(ids[k]) + ")";
+		}
+		fail(msg);
+	}
+	diskBodies              = ids;
+	m.stage_active          = false;
+	m.progress              = cemcd::StageProgress {};
+	m.protocol              = cemcd::ProtocolState {};
+	m.stress_mode_applied   = false;
+	const cemcd::WorldState& s = m.world->state();
+	m.ref_height            = (s.bottom.present && s.top.present) ? s.top.y - s.bottom.y : 0.0;
+	m.ref_x_shift           = s.top.x_shift;
+	stage                   = "";
+	stageDone = stageTimedOut = false;
+	stageSteps                = 0;
+
+	// 2D masses per unit thickness, as the core uses them.
+	for (std::size_t k = 0; k < ids.size(); ++k) {
+		State&     st = *Body::byId(ids[k], scene)->state;
+		const Real r  = def.disks[k].r;
+		st.mass       = def.density * M_PI * r * r;
+		st.inertia    = Vector3r::Constant(0.5 * st.mass * r * r);
+	}
+	applyControls();
+	writeBack();
+}
+
+void CemcdEngine::pullFromScene()
+{
+	ensureScene();
+	if (!impl_->world) {
+		build();
+		return;
+	}
+	ensureWorld();
+	cemcd::WorldState s    = impl_->world->state();
+	cemcd::Disks&     d    = s.disks;
+	const std::size_t n    = d.size();
+	scene->forces.sync();
+	const bool        perm = scene->forces.getPermForceUsed();
+	d.loads.clear();
+	for (std::size_t k = 0; k < n; ++k) {
+		const Body&  b  = *Body::byId(diskBodies[d.id[k]], scene);
+		const State& st = *b.state;
+		d.x[k]          = st.pos[0];
+		d.y[k]          = st.pos[1];
+		d.theta[k]      = angle_z(st.ori);
+		if (!(d.flags[k] & (cemcd::kFixed | cemcd::kOnBottomWall | cemcd::kOnTopWall))) {
+			d.solver[k].vx = st.vel[0];
+			d.solver[k].vy = st.vel[1];
+			d.solver[k].w  = st.angVel[2];
+		}
+		if (perm) {
+			const Vector3r f = scene->forces.getPermForce(b.id);
+			const Vector3r t = scene->forces.getPermTorque(b.id);
+			if (f[0] != 0 || f[1] != 0 || t[2] != 0) d.loads.push_back(cemcd::ExternalLoad { static_cast<std::int32_t>(k), f[0], f[1], t[2] });
+		}
+	}
+	// Force a neighbour-list rebuild at the next step (bodies may have moved).
+	s.counters.drift = std::numeric_limits<double>::infinity();
+	impl_->world     = std::make_unique<cemcd::World>(std::move(s));
+}
+
+// ------------------------------------------------------------- controls ----
+void CemcdEngine::applyControls()
+{
+	CemcdEngineImpl&         m = *impl_;
+	cemcd::World&            w = *m.world;
+	const cemcd::WorldState& s = w.state();
+	if (!m.mat) fail("the disks' material is unknown (rebuild the engine)");
+	m.laws.stress_scale = stressScale;
+	m.laws.d_mean       = dMean;
+	const cemcd::ProtocolLaws L = laws_of(*m.mat, stressScale, dMean);
+	m.laws.construction         = L.construction;
+	m.laws.initial              = L.initial;
+	m.laws.residual             = L.residual;
+
+	cemcd::SolverSettings st = s.solver;
+	st.dt                    = scene->dt;
+	st.tol                   = tol;
+	st.tol_max               = tolMax;
+	st.max_iter              = maxIter;
+	st.check_every           = checkEvery;
+	st.relax                 = relax;
+	st.verlet_margin         = verletMargin;
+	if (!(st.dt > 0)) fail("O.dt must be > 0");
+	if (std::memcmp(&st, &s.solver, sizeof st) != 0) w.set_solver(st);
+
+	cemcd::BondKinetics k = s.kinetics;
+	k.delta_c             = m.mat->delta_c;
+	k.omega               = m.mat->omega;
+	k.creation            = creation_from(bondCreation);
+	if (k.delta_c != s.kinetics.delta_c || k.omega != s.kinetics.omega || k.creation != s.kinetics.creation) w.set_kinetics(k);
+
+	if (gravity[0] != s.gravity.x || gravity[1] != s.gravity.y) w.set_gravity(cemcd::Vec2 { gravity[0], gravity[1] });
+
+	cemcd::ContactLaw bonded, unbonded;
+	laws_for_set(lawSet, m.laws, bonded, unbonded);
+	if (!same_law(bonded, s.bonded_law) || !same_law(unbonded, s.unbonded_law)) w.set_laws(bonded, unbonded);
+
+	if (s.top.present) {
+		if (!std::isnan(topWallMass) && topWallMass != s.top.mass) w.set_top_wall_mass(topWallMass);
+		if (std::isnan(sigmaWall)) {
+			if (s.top.mode == cemcd::WallMode::Stress) w.hold_top_wall();
+		} else if (s.top.mode != cemcd::WallMode::Stress || s.top.sigma != sigmaWall)
+			w.set_top_wall_stress(sigmaWall);
+		if (s.disks.solver[s.disks.size() + 1].vx != wallVx) w.set_top_wall_velocity_x(wallVx);
+	} else if (!std::isnan(sigmaWall) || wallVx != 0)
+		fail("sigmaWall / wallVx need a top wall");
+}
+
+// The stage's settings back into the attributes (so applyControls keeps them).
+void CemcdEngine::syncFromStage()
+{
+	const cemcd::WorldState& s = impl_->world->state();
+	sigmaWall    = (s.top.present && s.top.mode == cemcd::WallMode::Stress) ? s.top.sigma : nan();
+	wallVx       = s.top.present ? s.disks.solver[s.disks.size() + 1].vx : 0.0;
+	bondCreation = creation_name(s.kinetics.creation);
+	gravity      = Vector3r(s.gravity.x, s.gravity.y, 0.0);
+	const cemcd::ProtocolLaws& L = impl_->laws;
+	if (same_law(s.bonded_law, L.construction) && same_law(s.unbonded_law, L.construction)) lawSet = "construction";
+	else if (same_law(s.bonded_law, L.initial) && same_law(s.unbonded_law, L.residual))
+		lawSet = "test";
+	else if (same_law(s.bonded_law, L.initial) && same_law(s.unbonded_law, L.initial))
+		lawSet = "single";
+	scene->dt = s.solver.dt;
+}
+
+// ----------------------------------------------------------------- step ----
+void CemcdEngine::action()
+{
+	ensureWorld();
+	CemcdEngineImpl& m = *impl_;
+	applyControls();
+	if (m.stage_active && !m.progress.done) {
+		cemcd::advance_stage(*m.world, m.spec, m.laws, m.progress);
+		stageSteps    = m.progress.steps;
+		stageDone     = m.progress.done;
+		stageTimedOut = m.progress.timed_out;
+		stageGamma    = cemcd::stage_gamma(*m.world, m.progress);
+	} else
+		m.world->step();
+	mirrorReport();
+	writeBack();
+}
+
+void CemcdEngine::mirrorReport()
+{
+	const cemcd::StepReport& r = impl_->world->last_report();
+	iterations                 = r.iterations;
+	converged                  = r.converged;
+}
+
+// Positions, rotations and velocities to the bodies; forces to O.forces;
+// contacts to O.interactions.
+void CemcdEngine::writeBack()
+{
+	const cemcd::World&      w = *impl_->world;
+	const cemcd::WorldState& s = w.state();
+	const cemcd::Disks&      d = s.disks;
+	const std::size_t        n = d.size();
+	if (diskBodies.size() != n) fail("diskBodies does not match the World (bodies changed?)");
+	for (std::size_t k = 0; k < n; ++k) {
+		const shared_ptr<Body>& b = Body::byId(diskBodies[d.id[k]], scene);
+		if (!b) fail("disk body " + std::to_string(diskBodies[d.id[k]]) + " was erased");
+		State&                   st = *b->state;
+		const std::uint8_t       f  = d.flags[k];
+		const cemcd::SolverBody& sb = (f & cemcd::kOnBottomWall) ? d.solver[n] : (f & cemcd::kOnTopWall) ? d.solver[n + 1] : d.solver[k];
+		st.pos                      = Vector3r(d.x[k], d.y[k], st.pos[2]);
+		st.ori                      = Quaternionr(AngleAxisr(d.theta[k], Vector3r::UnitZ()));
+		st.vel                      = Vector3r(sb.vx, sb.vy, 0.0);
+		st.angVel                   = Vector3r(0.0, 0.0, (f & (cemcd::kOnBottomWall | cemcd::kOnTopWall)) ? 0.0 : sb.w);
+	}
+	if (topWallId >= 0 && s.top.present && std::isnan(topWall)) {
+		const shared_ptr<Body>& b = Body::byId(topWallId, scene);
+		if (b) {
+			State& st = *b->state;
+			st.pos    = Vector3r(topWallX0 + s.top.x_shift, s.top.y + box_half_y(*b), st.pos[2]);
+			st.vel    = Vector3r(d.solver[n + 1].vx, d.solver[n + 1].vy, 0.0);
+		}
+	}
+
+	// Forces and torques of the last step (impulse / dt).
+	const std::vector<cemcd::ContactView> cs = w.contacts();
+	// The parallel ForceContainer keeps additions in per-thread buffers until
+	// sync(): sync first (drops stale buffers into the totals), reset, add,
+	// sync again so that O.forces reads this step's values.
+	scene->forces.sync();
+	if (resetForces) scene->forces.reset(scene->iter);
+	auto body_of = [&](std::int32_t j) -> int {
+		if (j >= 0) return diskBodies[j];
+		return j == cemcd::kBottomWall ? bottomWallId : topWallId;
+	};
+	std::vector<double> radius(n);
+	for (std::size_t k = 0; k < n; ++k) radius[d.id[k]] = d.r[k];
+	for (const cemcd::ContactView& c : cs) {
+		const double                           rj = c.j >= 0 ? radius[c.j] : 0.0;
+		const cemcd::yade_bridge::ContactForces F  = cemcd::yade_bridge::contact_forces(c, radius[c.i], rj);
+		const int                              bi = diskBodies[c.i], bj = body_of(c.j);
+		scene->forces.addForce(bi, Vector3r(-F.fx, -F.fy, 0.0));
+		scene->forces.addTorque(bi, Vector3r(0.0, 0.0, F.ti));
+		if (bj >= 0) {
+			scene->forces.addForce(bj, Vector3r(F.fx, F.fy, 0.0));
+			scene->forces.addTorque(bj, Vector3r(0.0, 0.0, F.tj));
+		}
+	}
+
+	scene->forces.sync();
+
+	if (interactionsEvery <= 0 || scene->iter % interactionsEvery != 0) return;
+	const long iter = scene->iter;
+	for (const cemcd::ContactView& c : cs) {
+		int b1 = diskBodies[c.i], b2 = body_of(c.j);
+		if (b2 < 0 || (c.j < 0 && !wallInteractions)) continue;
+		Vector3r n12(c.n.x, c.n.y, 0.0);
+		Real     couple = c.m;
+		// The contact point from disk i's (unwrapped) centre.
+		const Vector3r& pi = Body::byId(b1, scene)->state->pos;
+		const Vector3r  cp = pi + (radius[c.i] + 0.5 * c.gap) * n12;
+		Real            r1 = radius[c.i], r2 = c.j >= 0 ? radius[c.j] : 0.0;
+		if (b1 > b2) {
+			std::swap(b1, b2);
+			std::swap(r1, r2);
+			n12    = -n12;
+			couple = -couple;
+		}
+		shared_ptr<Interaction> I = scene->interactions->find(b1, b2);
+		bool                    fresh = false;
+		if (!I) {
+			I        = shared_ptr<Interaction>(new Interaction(b1, b2));
+			I->geom  = shared_ptr<ScGeom>(new ScGeom());
+			fresh    = true;
+		}
+		auto* g = dynamic_cast<ScGeom*>(I->geom.get());
+		if (!g) continue; // someone else's interaction between these bodies
+		g->normal           = n12;
+		g->contactPoint     = cp;
+		g->penetrationDepth = -c.gap;
+		g->radius1          = r1;
+		g->radius2          = r2;
+		if (!I->phys) {
+			static Ip2_CemcdMat_CemcdMat_CemcdPhys ip2;
+			ip2.go(Body::byId(b1, scene)->material, Body::byId(b2, scene)->material, I);
+		}
+		auto* p = dynamic_cast<CemcdPhys*>(I->phys.get());
+		if (!p) continue;
+		const Vector3r t12(-n12[1], n12[0], 0.0);
+		p->normalForce = c.fn * n12;
+		p->shearForce  = c.ft * t12;
+		p->bonded      = c.bonded;
+		p->fn          = c.fn;
+		p->ft          = c.ft;
+		p->torque      = couple;
+		p->gap         = c.gap;
+		p->l           = c.l;
+		p->lastIter    = iter;
+		if (s.periodic && c.j >= 0) {
+			const Real x1 = Body::byId(b1, scene)->state->pos[0], x2 = Body::byId(b2, scene)->state->pos[0];
+			I->cellDist   = Vector3i(static_cast<int>(std::lround((x1 - x2) / s.width)), 0, 0);
+		}
+		if (fresh) {
+			scene->interactions->insert(I);
+			I->iterMadeReal = iter;
+		}
+	}
+	// Contacts the core no longer reports.
+	std::vector<std::pair<Body::id_t, Body::id_t>> gone;
+	for (const auto& I : *scene->interactions) {
+		auto* p = dynamic_cast<CemcdPhys*>(I->phys.get());
+		if (p && p->lastIter != iter) gone.emplace_back(I->getId1(), I->getId2());
+	}
+	for (const auto& pr : gone) {
+		// linIx changes as others are erased: look each one up again.
+		const shared_ptr<Interaction> I = scene->interactions->find(pr.first, pr.second);
+		if (I) scene->interactions->erase(pr.first, pr.second, I->linIx);
+	}
+}
+
+// --------------------------------------------------------------- python ----
+py::dict CemcdEngine::observe()
+{
+	ensureWorld();
+	CemcdEngineImpl& m      = *impl_;
+	const bool       staged = m.stage_active;
+	const double     h0     = staged ? m.progress.height0 : m.ref_height;
+	const double     x0     = staged ? m.progress.x_shift0 : m.ref_x_shift;
+	const cemcd::yade_bridge::Row r = cemcd::yade_bridge::observe(*m.world, h0, x0, stressScale, dMean);
+	py::dict         o;
+	o["step"]           = m.world->step_index();
+	o["time"]           = m.world->time();
+	o["stage"]          = staged ? std::string(cemcd::stage_kind_name(m.spec.kind)) : std::string("steps");
+	o["gamma"]          = r.gamma;
+	o["p_star"]         = r.p_star;
+	o["q_star"]         = r.q_star;
+	o["sxx"]            = r.sxx;
+	o["syy"]            = r.syy;
+	o["sxy"]            = r.sxy;
+	o["eps_p"]          = r.eps_p;
+	o["eps_q"]          = r.eps_q;
+	o["void_ratio"]     = r.void_ratio;
+	o["y_wall"]         = r.y_wall;
+	o["x_wall"]         = r.x_wall;
+	o["n_contacts"]     = r.n_contacts;
+	o["n_bonded"]       = r.n_bonded;
+	o["kappa"]          = r.kappa;
+	o["iterations"]     = m.world->last_report().iterations;
+	o["syx"]            = r.syx;
+	o["coordination"]   = r.coordination;
+	o["kinetic_energy"] = r.kinetic_energy;
+	o["sigma_star"]     = r.sigma_star;
+	o["v_wall"]         = r.v_wall;
+	o["wall_force_y"]   = r.wall_force_y;
+	o["inertia_number"] = r.inertia_number;
+	o["converged"]      = m.world->last_report().converged;
+	return o;
+}
+
+py::list CemcdEngine::contactList()
+{
+	ensureWorld();
+	py::list out;
+	for (const cemcd::ContactView& c : impl_->world->contacts())
+		out.append(py::make_tuple(diskBodies[c.i], c.j >= 0 ? diskBodies[c.j] : c.j, c.n.x, c.n.y, c.fn, c.ft, c.m, c.bonded, c.gap, c.l));
+	return out;
+}
+
+py::list CemcdEngine::diskList()
+{
+	ensureWorld();
+	py::list out;
+	for (const cemcd::DiskView& v : impl_->world->disks())
+		out.append(py::make_tuple(diskBodies[v.id], v.x, v.y, v.theta, v.vx, v.vy, v.w, v.r));
+	return out;
+}
+
+py::tuple CemcdEngine::stress(Real volume)
+{
+	ensureWorld();
+	double V = volume;
+	if (!(V > 0)) {
+		const std::optional<double> sv = cemcd::sample_volume(*impl_->world);
+		if (!sv) fail("stress(): no sample volume (needs two walls and a periodic width); pass volume");
+		V = *sv;
+	}
+	const cemcd::Stress2 s = cemcd::stress_tensor(*impl_->world, V);
+	return py::make_tuple(s.xx, s.xy, s.yx, s.yy);
+}
+
+int CemcdEngine::bondClosePairs()
+{
+	ensureWorld();
+	return impl_->world->bond_close_pairs();
+}
+void CemcdEngine::breakAllBonds()
+{
+	ensureWorld();
+	impl_->world->break_all_bonds();
+}
+int CemcdEngine::attachToWalls()
+{
+	ensureWorld();
+	return impl_->world->attach_disks_touching_walls();
+}
+void CemcdEngine::detachFromWalls()
+{
+	ensureWorld();
+	impl_->world->detach_disks_from_walls();
+}
+void CemcdEngine::zeroVelocities()
+{
+	ensureWorld();
+	impl_->world->zero_velocities();
+	writeBack();
+}
+
+void CemcdEngine::assignInitial()
+{
+	ensureWorld();
+	// As cemcd::begin_stage at the first test stage.
+	lawSet       = "test";
+	bondCreation = "never";
+	applyControls();
+	impl_->world->bond_close_pairs();
+	impl_->protocol.test_started = true;
+}
+
+py::dict CemcdEngine::beginStage(
+        const std::string& kind, Real sigmaStar, Real gammaMax, Real maxTime, Real dt, Real stepFraction, Real keRatio, Real speedTol, Real forceTol,
+        int windowSteps, Real rate)
+{
+	ensureWorld();
+	CemcdEngineImpl& m = *impl_;
+	applyControls(); // the attributes' present values first
+	cemcd::StageSpec spec;
+	spec.kind          = stage_from(kind);
+	spec.sigma_star    = sigmaStar;
+	spec.gamma_max     = gammaMax;
+	spec.max_time      = maxTime;
+	spec.dt            = dt;
+	spec.step_fraction = stepFraction;
+	spec.ke_ratio      = keRatio;
+	spec.speed_tol     = speedTol;
+	spec.force_tol     = forceTol;
+	spec.window_steps  = windowSteps;
+	spec.rate          = rate;
+	m.spec             = spec;
+	try {
+		m.progress = cemcd::begin_stage(*m.world, spec, m.laws, m.protocol);
+	} catch (const cemcd::InputError& e) {
+		fail(e.what());
+	}
+	m.stage_active = true;
+	syncFromStage();
+	stage         = kind;
+	stageDone     = false;
+	stageTimedOut = false;
+	stageSteps    = 0;
+	stageGamma    = 0.0;
+	writeBack(); // attached disks now move with their wall
+	py::dict o;
+	o["dt"]         = m.progress.dt;
+	o["v_ref"]      = m.progress.v_ref;
+	o["sigma_wall"] = m.progress.sigma_wall;
+	o["v_wall"]     = m.progress.v_wall;
+	o["attached"]   = m.progress.attached;
+	o["height0"]    = m.progress.height0;
+	return o;
+}
+
+void CemcdEngine::endStage()
+{
+	ensureScene();
+	if (!impl_->world) return;
+	CemcdEngineImpl& m = *impl_;
+	if (m.stage_active) {
+		m.ref_height  = m.progress.height0;
+		m.ref_x_shift = m.progress.x_shift0;
+	}
+	m.stage_active = false;
+	stage          = "";
+	stageDone = stageTimedOut = false;
+	stageSteps                = 0;
+}
+
+Real CemcdEngine::kineticEnergy()
+{
+	ensureWorld();
+	return impl_->world->kinetic_energy();
+}
+Real CemcdEngine::topWallForce()
+{
+	ensureWorld();
+	return impl_->world->top_wall_force_y();
+}
+
+py::dict CemcdEngine::counters()
+{
+	ensureWorld();
+	const cemcd::Counters& c = impl_->world->state().counters;
+	py::dict               o;
+	o["step"]              = c.step;
+	o["time"]              = c.time;
+	o["rebuilds"]          = c.rebuilds;
+	o["bonds_formed"]      = c.bonds_formed;
+	o["bonds_broken"]      = c.bonds_broken;
+	o["unconverged_steps"] = c.unconverged_steps;
+	o["n_disks"]           = impl_->world->n_disks();
+	return o;
+}
+
+py::dict CemcdEngine::generateSample(int n, unsigned long long seed, Real dMean, Real dMin, Real dMax, Real spacing, Real vMax)
+{
+	cemcd::SampleDef sd;
+	sd.n       = n;
+	sd.seed    = seed;
+	sd.d_mean  = dMean;
+	sd.d_min   = dMin;
+	sd.d_max   = dMax;
+	sd.spacing = spacing;
+	sd.v_max   = vMax;
+	cemcd::WorldDef def;
+	try {
+		cemcd::generate_sample(sd, def);
+	} catch (const cemcd::InputError& e) {
+		fail(e.what());
+	}
+	py::list disks;
+	for (const cemcd::DiskDef& d : def.disks)
+		disks.append(py::make_tuple(d.x, d.y, d.r, d.vx, d.vy));
+	py::dict o;
+	o["width"]  = *def.periodic_width;
+	o["bottom"] = *def.bottom_wall;
+	o["top"]    = *def.top_wall;
+	o["disks"]  = disks;
+	return o;
+}
+
+// -------------------------------------------------------- serialization ----
+void CemcdEngine::preSave(CemcdEngine&)
+{
+	worldBlob.clear();
+	if (!impl_ || !impl_->world) return;
+	const CemcdEngineImpl& m = *impl_;
+	EngineSnapshot         snap;
+	snap.state        = m.world->state();
+	snap.stage_active = m.stage_active;
+	snap.spec         = m.spec;
+	snap.progress     = m.progress;
+	snap.protocol     = m.protocol;
+	snap.laws         = m.laws;
+	snap.ref_height   = m.ref_height;
+	snap.ref_x_shift  = m.ref_x_shift;
+	worldBlob         = cemcd::yade_bridge::encode(snap);
+}
+
+void CemcdEngine::postSave(CemcdEngine&) { worldBlob.clear(); }
+
+// Called after loading and (by YADE) after construction from Python with
+// keyword arguments: only a non-empty blob means "restore".
+void CemcdEngine::postLoad(CemcdEngine&)
+{
+	if (worldBlob.empty()) return;
+	if (!impl_) impl_ = std::make_shared<CemcdEngineImpl>();
+	EngineSnapshot snap = cemcd::yade_bridge::decode(worldBlob);
+	worldBlob.clear();
+	CemcdEngineImpl& m = *impl_;
+	m.world            = std::make_unique<cemcd::World>(std::move(snap.state));
+	m.stage_active     = snap.stage_active;
+	m.spec             = snap.spec;
+	m.progress         = snap.progress;
+	m.protocol         = snap.protocol;
+	m.laws             = snap.laws;
+	m.ref_height       = snap.ref_height;
+	m.ref_x_shift      = snap.ref_x_shift;
+	m.mat.reset(); // found again from the bodies at the next step
+}
+
+} // namespace yade

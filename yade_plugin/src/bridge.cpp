@@ -1,0 +1,234 @@
+#include "bridge.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <type_traits>
+
+namespace cemcd::yade_bridge {
+namespace {
+
+constexpr const char* kMagic = "cemcd-yade-1:";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The codec copies these structs byte for byte (same machine, same build):
+// they must stay plain data. Their sizes are pinned so that a field added to
+// the core's state breaks this build instead of being silently not saved;
+// update the codec (and the sizes) together.
+template <class T>
+constexpr bool plain = std::is_trivially_copyable_v<T>;
+static_assert(plain<Vec2> && plain<ContactLaw> && plain<BondKinetics> && plain<SolverSettings> && plain<SolverBody> &&
+              plain<ExternalLoad> && plain<Wall> && plain<Contact> && plain<Counters> && plain<StageSpec> &&
+              plain<ProtocolState> && plain<ProtocolLaws>);
+static_assert(sizeof(Contact) == 56, "cemcd::Contact changed: update yade_plugin/src/bridge.cpp");
+static_assert(sizeof(SolverBody) == 56, "cemcd::SolverBody changed: update yade_plugin/src/bridge.cpp");
+static_assert(sizeof(Wall) == 48, "cemcd::Wall changed: update yade_plugin/src/bridge.cpp");
+static_assert(sizeof(Counters) == 64, "cemcd::Counters changed: update yade_plugin/src/bridge.cpp");
+static_assert(sizeof(SolverSettings) == 48, "cemcd::SolverSettings changed: update yade_plugin/src/bridge.cpp");
+static_assert(sizeof(Disks) == 8 * 24, "cemcd::Disks changed: update yade_plugin/src/bridge.cpp");
+static_assert(sizeof(WorldState) == 552,
+              "cemcd::WorldState changed: update yade_plugin/src/bridge.cpp");
+static_assert(sizeof(StageProgress) == 144, "cemcd::StageProgress changed: update yade_plugin/src/bridge.cpp");
+
+struct Writer {
+  std::string bytes;
+  template <class T>
+  void pod(const T& v) {
+    static_assert(plain<T>);
+    bytes.append(reinterpret_cast<const char*>(&v), sizeof(T));
+  }
+  template <class T>
+  void vec(const std::vector<T>& v) {
+    static_assert(plain<T>);
+    pod(static_cast<std::uint64_t>(v.size()));
+    if (!v.empty()) bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  }
+};
+
+struct Reader {
+  const std::string& bytes;
+  std::size_t at = 0;
+  void need(std::size_t n) const {
+    if (bytes.size() - at < n) throw std::runtime_error("cemcd engine state: truncated");
+  }
+  template <class T>
+  void pod(T& v) {
+    static_assert(plain<T>);
+    need(sizeof(T));
+    std::memcpy(&v, bytes.data() + at, sizeof(T));
+    at += sizeof(T);
+  }
+  template <class T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (bytes.size() - at) / sizeof(T)) throw std::runtime_error("cemcd engine state: bad vector size");
+    v.resize(n);
+    if (n) std::memcpy(v.data(), bytes.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+  }
+};
+
+template <class IO, class S>
+void disks_io(IO& io, S& d) {
+  io.vec(d.id);
+  io.vec(d.x);
+  io.vec(d.y);
+  io.vec(d.theta);
+  io.vec(d.r);
+  io.vec(d.flags);
+  io.vec(d.solver);
+  io.vec(d.loads);
+}
+
+template <class IO, class S>
+void state_io(IO& io, S& s) {
+  io.pod(s.gravity);
+  io.pod(s.density);
+  io.pod(s.periodic);
+  io.pod(s.width);
+  io.pod(s.bottom);
+  io.pod(s.top);
+  io.pod(s.bonded_law);
+  io.pod(s.unbonded_law);
+  io.pod(s.kinetics);
+  io.pod(s.solver);
+  disks_io(io, s.disks);
+  io.vec(s.contacts);
+  io.pod(s.counters);
+}
+
+template <class IO, class P>
+void progress_io(IO& io, P& p) {
+  io.pod(p.kind);
+  io.pod(p.steps);
+  io.pod(p.time0);
+  io.pod(p.dt);
+  io.pod(p.sigma_wall);
+  io.pod(p.v_ref);
+  io.pod(p.ke0);
+  io.pod(p.calm_steps);
+  io.pod(p.done);
+  io.pod(p.timed_out);
+  io.pod(p.height0);
+  io.pod(p.x_shift0);
+  io.pod(p.v_wall);
+  io.pod(p.attached);
+  io.vec(p.x_start);
+  io.vec(p.y_start);
+}
+
+template <class IO, class E>
+void snapshot_io(IO& io, E& e) {
+  state_io(io, e.state);
+  io.pod(e.stage_active);
+  io.pod(e.spec);
+  progress_io(io, e.progress);
+  io.pod(e.protocol);
+  io.pod(e.laws);
+  io.pod(e.ref_height);
+  io.pod(e.ref_x_shift);
+}
+
+}  // namespace
+
+std::string encode(const EngineSnapshot& s) {
+  Writer w;
+  snapshot_io(w, s);
+  static const char* hex = "0123456789abcdef";
+  std::string out(kMagic);
+  out.reserve(out.size() + 2 * w.bytes.size());
+  for (unsigned char c : w.bytes) {
+    out.push_back(hex[c >> 4]);
+    out.push_back(hex[c & 15]);
+  }
+  return out;
+}
+
+EngineSnapshot decode(const std::string& text) {
+  const std::size_t m = std::strlen(kMagic);
+  if (text.compare(0, m, kMagic) != 0 || (text.size() - m) % 2 != 0)
+    throw std::runtime_error("cemcd engine state: not written by this plugin version");
+  auto nib = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    throw std::runtime_error("cemcd engine state: bad character");
+  };
+  std::string bytes((text.size() - m) / 2, '\0');
+  for (std::size_t k = 0; k < bytes.size(); ++k)
+    bytes[k] = static_cast<char>(nib(text[m + 2 * k]) * 16 + nib(text[m + 2 * k + 1]));
+  EngineSnapshot s;
+  Reader r{bytes};
+  snapshot_io(r, s);
+  if (r.at != bytes.size()) throw std::runtime_error("cemcd engine state: trailing bytes");
+  if (s.state.disks.solver.size() != s.state.disks.size() + 2)
+    throw std::runtime_error("cemcd engine state: inconsistent disks");
+  return s;
+}
+
+void wall_strain(double y, double y0, double x, double& gamma, double& eps_p, double& eps_q) {
+  const double eps_xx = 0.0;
+  const double eps_yy = -(y - y0) / y0;
+  gamma = x / y;
+  const double centre = 0.5 * (eps_xx + eps_yy);
+  const double radius = std::hypot(0.5 * (eps_xx - eps_yy), 0.5 * gamma);
+  eps_p = (centre + radius) + (centre - radius);
+  eps_q = (centre + radius) - (centre - radius);
+}
+
+Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean) {
+  const WorldState& s = world.state();
+  Row o;
+  o.gamma = o.p_star = o.q_star = o.sxx = o.syy = o.sxy = o.syx = o.eps_p = o.eps_q = o.void_ratio = o.y_wall =
+      o.x_wall = o.kappa = o.sigma_star = o.v_wall = o.wall_force_y = o.inertia_number = kNaN;
+  if (const std::optional<double> volume = sample_volume(world)) {
+    const Stress2 sigma = stress_tensor(world, *volume);
+    o.sxx = sigma.xx;
+    o.syy = sigma.yy;
+    o.sxy = sigma.xy;
+    o.syx = sigma.yx;
+    o.void_ratio = void_ratio(*volume, solid_area(world));
+    if (stress_scale > 0.0) {
+      const Principal pr = principal(sigma);
+      o.p_star = p_star(pr, stress_scale);
+      o.q_star = q_star(pr, stress_scale);
+    }
+  }
+  if (s.top.present) {
+    o.x_wall = s.top.x_shift - ref_x_shift;
+    o.v_wall = s.disks.solver[s.disks.size() + 1].vx;
+    o.wall_force_y = world.top_wall_force_y();
+    if (s.top.mode == WallMode::Stress) {
+      if (stress_scale > 0.0) o.sigma_star = s.top.sigma / stress_scale;
+      const double h = s.bottom.present ? s.top.y - s.bottom.y : 0.0;
+      if (s.top.sigma != 0.0 && h > 0.0)
+        o.inertia_number = std::abs(o.v_wall) / h * d_mean / std::sqrt(std::abs(s.top.sigma) / s.density);
+    }
+    if (s.bottom.present && ref_height > 0.0) {
+      o.y_wall = s.top.y - s.bottom.y;
+      wall_strain(o.y_wall, ref_height, o.x_wall, o.gamma, o.eps_p, o.eps_q);
+    }
+  }
+  const ContactCounts counts = count_contacts(world);
+  o.n_contacts = counts.contacts;
+  o.n_bonded = counts.bonded;
+  if (counts.contacts > 0) o.kappa = counts.kappa;
+  o.coordination = counts.coordination;
+  o.kinetic_energy = world.kinetic_energy();
+  return o;
+}
+
+ContactForces contact_forces(const ContactView& c, double ri, double rj) {
+  ContactForces f;
+  // t = perp(n) = (-ny, nx); force on j = fn n + ft t.
+  f.fx = c.fn * c.n.x - c.ft * c.n.y;
+  f.fy = c.fn * c.n.y + c.ft * c.n.x;
+  // Lever arms: r_i n from i, -r_j n from j (a wall: 0); cross(a, b) = ax by - ay bx.
+  const double fix = -f.fx, fiy = -f.fy;
+  f.ti = ri * (c.n.x * fiy - c.n.y * fix) + c.m;
+  f.tj = -rj * (c.n.x * f.fy - c.n.y * f.fx) - c.m;
+  return f;
+}
+
+}  // namespace cemcd::yade_bridge

@@ -1,0 +1,63 @@
+// Plain C++ glue between the cemcd core and the YADE classes: no YADE header
+// here (this file compiles in seconds; the YADE translation unit is slow).
+//  - EngineSnapshot: everything CemcdEngine must keep across O.save/O.load,
+//    encoded as hex text (safe in YADE's XML and binary archives).
+//  - Row: one series.csv row of the standalone program (same columns, same
+//    definitions), computed with the core's measure functions.
+//  - Force vectors of a contact for YADE's force container.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cemcd/measure.hpp"
+#include "cemcd/protocol.hpp"
+#include "cemcd/world.hpp"
+
+namespace cemcd::yade_bridge {
+
+// What the engine keeps besides the YADE scene (the World's full state, the
+// protocol stage in progress and the strain reference of its rows).
+struct EngineSnapshot {
+  WorldState state;
+  bool stage_active = false;
+  StageSpec spec;
+  StageProgress progress;
+  ProtocolState protocol;
+  ProtocolLaws laws;
+  double ref_height = 0.0;   // m: height of the top wall above the bottom wall at the strain reference
+  double ref_x_shift = 0.0;  // m: top wall's x shift at the reference
+};
+
+// Hex text of the snapshot ("cemcd-yade-1:" prefix); decode throws
+// std::runtime_error on anything it did not write.
+std::string encode(const EngineSnapshot& s);
+EngineSnapshot decode(const std::string& text);
+
+// One row of series.csv (cemcd::cli observe() semantics; empty = NaN).
+struct Row {
+  double gamma, p_star, q_star, sxx, syy, sxy, syx, eps_p, eps_q, void_ratio, y_wall, x_wall, kappa;
+  int n_contacts = 0, n_bonded = 0;
+  double coordination = 0.0, kinetic_energy = 0.0;
+  double sigma_star, v_wall, wall_force_y, inertia_number;
+};
+// ref_height <= 0: no strain reference (gamma, eps empty).
+Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean);
+
+// eps_xx = 0, eps_yy = -(y - y0)/y0, gamma = x/y, Eq. 15 (compression positive).
+void wall_strain(double y, double y0, double x, double& gamma, double& eps_p, double& eps_q);
+
+// Forces of one contact (from World::contacts()) in the plane: on j (fj) and
+// on i (-fj); torques with the core's lever arms (the radii) plus the
+// rolling couple m (on i; -m on j).
+struct ContactForces {
+  double fx = 0.0, fy = 0.0;  // on j, N/m
+  double ti = 0.0, tj = 0.0;  // torques on i and j, N
+};
+ContactForces contact_forces(const ContactView& c, double ri, double rj);
+
+// The sizes the codec was written for: a static_assert in bridge.cpp fails
+// when the core's state structs change, so the codec cannot silently drop a
+// new field.
+}  // namespace cemcd::yade_bridge
