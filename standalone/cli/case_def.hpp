@@ -4,12 +4,15 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "cemcd/protocol.hpp"
 #include "cemcd/sample.hpp"
+#include "cemcd/state.hpp"
 #include "cemcd/types.hpp"
 
 namespace cemcd::cli {
@@ -46,11 +49,26 @@ struct OutputDef {
   std::int64_t vtk_every = 0;
 };
 
+// [sample] from = "DIR": the case starts from the final state of an earlier
+// run, read from DIR/checkpoint.bin when the case is checked (case_file.cpp).
+struct SampleStart {
+  std::string from;                   // as written (relative to the case file's folder, or absolute)
+  std::filesystem::path checkpoint;   // the resolved DIR/checkpoint.bin
+  std::uint64_t checkpoint_hash = 0;  // FNV-1a of its bytes (recorded in the resolved case)
+  std::shared_ptr<const WorldState> world;  // the saved world (disks, contacts, bonds, walls, time)
+  ProtocolState protocol;             // the saved protocol state (test_started)
+  double d_mean = 0.0;                // mean diameter of the saved disks, m
+};
+
 struct CaseDef {
   std::string source;   // where the case came from (file path), for messages
   WorldDef world;       // handed to cemcd::World as is ([sample] fills its disks and box)
   // [sample]: a generated sample instead of [[disk]] (generate_sample).
   std::optional<SampleDef> sample;
+  // [sample] from = "DIR": the text of the key while the case is read; once
+  // checked, `start` holds the saved state and `sample` is empty.
+  std::optional<std::string> sample_from;
+  std::optional<SampleStart> start;
   // [construction], [initial], [residual]: the protocol's laws. Their
   // stress_scale and d_mean are set from stress_scale_pa and the disks when
   // the case is checked.

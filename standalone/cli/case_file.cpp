@@ -13,6 +13,7 @@
 
 #include "cemcd/sample.hpp"
 #include "cemcd/types.hpp"
+#include "checkpoint.hpp"
 #include "keys.hpp"
 #include "overrides.hpp"
 
@@ -64,7 +65,8 @@ std::string expectation(const KeySpec& k) {
 class CaseReader {
  public:
   CaseReader(std::string source, const std::map<std::string, std::string>& origin)
-      : reg_(KeyRegistry::get()), source_(std::move(source)), origin_(origin) {
+      : reg_(KeyRegistry::get()), source_(std::move(source)), origin_(origin),
+        base_dir_(std::filesystem::path(source_).parent_path()) {
     def_.source = source_;
   }
 
@@ -222,7 +224,9 @@ class CaseReader {
   // walls' order, overlaps, are the core's), then the derived settings: the
   // generated sample, the stages' core kinds, the protocol's scales.
   void check_whole(const toml::table& root) {
-    if (def_.sample) {
+    if (def_.sample_from) {
+      read_sample_start(root);
+    } else if (def_.sample) {
       if (!def_.world.disks.empty())
         throw InputError("sample", "the case has both [sample] and [[disk]] tables; a case holds one of them");
       // The sample defines the box (generate_sample): the walls and width of [world] would be overwritten.
@@ -234,7 +238,7 @@ class CaseReader {
                              "at y = 0 and at the grid height)");
       generate_sample(*def_.sample, def_.world);  // throws InputError naming sample.KEY
     }
-    if (def_.world.disks.empty())
+    if (def_.world.disks.empty() && !def_.start)
       throw InputError("disk", "the case defines no disks; expected at least one [[disk]] table or a [sample]");
     if (def_.stages.empty())
       throw InputError("stage", "the case has no stage; expected at least one [[stage]] table "
@@ -256,7 +260,80 @@ class CaseReader {
       throw InputError("world.stress_scale", "the protocol's stages need a stress scale > 0 Pa (sigma* = "
                                              "sigma_wall / stress_scale)");
     def_.laws.stress_scale = def_.stress_scale_pa;
-    def_.laws.d_mean = def_.sample ? def_.sample->d_mean : mean_diameter(def_.world);
+    def_.laws.d_mean = def_.start    ? def_.start->d_mean
+                       : def_.sample ? def_.sample->d_mean
+                                     : mean_diameter(def_.world);
+  }
+
+  // [sample] from = "DIR": the final state of an earlier run (DIR/checkpoint.bin).
+  void read_sample_start(const toml::table& root) {
+    namespace fs = std::filesystem;
+    if (const toml::table* sample = root["sample"].as_table())
+      for (auto&& [k, node] : *sample)
+        if (k.str() != "from")
+          throw InputError("sample." + std::string(k.str()),
+                           fmt::format("not allowed with sample.from{}: the sample is the saved state of the "
+                                       "earlier run; [sample] then holds only `from`",
+                                       where("sample." + std::string(k.str()), node)));
+    if (!def_.world.disks.empty())
+      throw InputError("sample.from", "the case has both [sample] from and [[disk]] tables; a case holds one of "
+                                      "them");
+    if (const toml::table* world = root["world"].as_table())
+      for (const char* key : {"periodic_width", "bottom_wall", "top_wall", "density", "top_wall_mass"})
+        if (world->contains(key))
+          throw InputError(std::string("world.") + key,
+                           "not allowed with sample.from: the saved state defines the box, the disks' masses "
+                           "and the wall's mass");
+    const std::string& text = *def_.sample_from;
+    fs::path dir(text);
+    if (dir.is_relative()) dir = base_dir_ / dir;
+    const fs::path file = dir / "checkpoint.bin";
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec))
+      throw InputError("sample.from", fmt::format("'{}' ({}) is not a folder; expected the output folder of an "
+                                                  "earlier run",
+                                                  text, dir.string()));
+    if (!fs::is_regular_file(file, ec))
+      throw InputError("sample.from", fmt::format("no checkpoint {} (run the earlier case with [output] "
+                                                  "checkpoint_every > 0)",
+                                                  file.string()));
+    if (!fs::is_regular_file(dir / "summary.json", ec))
+      throw InputError("sample.from", fmt::format("the run in {} has not finished (no summary.json): its "
+                                                  "checkpoint is not its final state; finish it first (--resume)",
+                                                  dir.string()));
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in || in.bad())
+      throw InputError("sample.from", fmt::format("cannot read {}", file.string()));
+    Checkpoint c;
+    try {
+      c = decode_checkpoint(bytes.str());
+    } catch (const CheckpointError& e) {
+      throw InputError("sample.from", fmt::format("cannot start from {}: {}", file.string(), e.what()));
+    }
+    const WorldState& w = c.world;
+    if (w.disks.size() == 0 || w.disks.solver.size() != w.disks.size() + 2)
+      throw InputError("sample.from", fmt::format("{} holds no usable disks", file.string()));
+    if (c.book.stage_begun)
+      throw InputError("sample.from", fmt::format("{} was saved inside a stage, not at the end of the run",
+                                                  file.string()));
+    SampleStart start;
+    start.from = text;
+    start.checkpoint = file;
+    start.checkpoint_hash = case_hash(bytes.str());
+    start.protocol = c.book.protocol;
+    double sum = 0.0;
+    for (double r : w.disks.r) sum += 2.0 * r;
+    start.d_mean = sum / static_cast<double>(w.disks.size());
+    // The box of the saved state (the protocol stages' check below reads it).
+    if (w.periodic) def_.world.periodic_width = w.width;
+    if (w.bottom.present) def_.world.bottom_wall = w.bottom.y;
+    if (w.top.present) def_.world.top_wall = w.top.y;
+    def_.world.density = w.density;
+    start.world = std::make_shared<const WorldState>(std::move(c.world));
+    def_.start = std::move(start);
+    def_.sample.reset();
   }
 
   static double mean_diameter(const WorldDef& w) {
@@ -268,6 +345,7 @@ class CaseReader {
   const KeyRegistry& reg_;
   std::string source_;
   const std::map<std::string, std::string>& origin_;
+  std::filesystem::path base_dir_;  // the case file's folder: sample.from is relative to it
   CaseDef def_;
 };
 
@@ -290,6 +368,12 @@ LoadedCase parse_case(std::string_view toml_text, const std::string& source_name
   loaded.def = CaseReader(source_name, origin).read(root);
   std::ostringstream resolved;
   resolved << toml::toml_formatter(root) << '\n';
+  // The state a `sample.from` case starts from is part of the case: its hash
+  // is recorded (and so covered by the checkpoint's case hash: --resume
+  // refuses to continue once the earlier run's checkpoint has changed).
+  if (loaded.def.start)
+    resolved << fmt::format("# sample.from: {} (FNV-1a 64 of its bytes: {:016x})\n", "checkpoint.bin",
+                            loaded.def.start->checkpoint_hash);
   loaded.resolved_toml = resolved.str();
   return loaded;
 }

@@ -30,14 +30,14 @@ static_assert(sizeof(Vec2) == 16);
 static_assert(sizeof(Wall) == 48);
 static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 48);
+static_assert(sizeof(SolverSettings) == 56);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
-static_assert(sizeof(Contact) == 56);
+static_assert(sizeof(Contact) == 72);
 static_assert(sizeof(Counters) == 64);
 static_assert(sizeof(StageProgress) == 144);
-static_assert(sizeof(ProtocolState) == 1);
+static_assert(sizeof(ProtocolState) == 16);
 static_assert(sizeof(ShearSample) == 40);
 #endif
 
@@ -54,7 +54,7 @@ template <class A> void fields(A& a, Wall& w) {
 template <class A> void fields(A& a, ContactLaw& l) { a(l.h); a(l.sigma_a); a(l.mu_s); a(l.mu_r); }
 template <class A> void fields(A& a, BondKinetics& k) { a(k.delta_c); a(k.omega); a(k.creation); }
 template <class A> void fields(A& a, SolverSettings& s) {
-  a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin);
+  a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin); a(s.creep_correction);
 }
 template <class A> void fields(A& a, SolverBody& b) {
   a(b.vx); a(b.vy); a(b.w); a(b.imx); a(b.imy); a(b.iI); a(b.r);
@@ -64,7 +64,8 @@ template <class A> void fields(A& a, Disks& d) {
   a(d.id); a(d.x); a(d.y); a(d.theta); a(d.r); a(d.flags); a(d.solver); a(d.loads);
 }
 template <class A> void fields(A& a, Contact& c) {
-  a(c.i); a(c.j); a(c.shift); a(c.bonded); a(c.anchor); a(c.pad); a(c.point_b); a(c.ref_a); a(c.impulse);
+  a(c.i); a(c.j); a(c.shift); a(c.bonded); a(c.anchor); a(c.opened); a(c.pad); a(c.point_b); a(c.ref_a);
+  a(c.gap0); a(c.creep_t); a(c.creep_r); a(c.pad2); a(c.impulse);
 }
 template <class A> void fields(A& a, Counters& c) {
   a(c.step); a(c.time); a(c.drift); a(c.rebuilds); a(c.bonds_formed); a(c.bonds_broken);
@@ -79,7 +80,9 @@ template <class A> void fields(A& a, StageProgress& p) {
   a(p.done); a(p.timed_out); a(p.height0); a(p.x_shift0); a(p.v_wall); a(p.attached); a(p.x_start);
   a(p.y_start);
 }
-template <class A> void fields(A& a, ProtocolState& p) { a(p.test_started); }
+template <class A> void fields(A& a, ProtocolState& p) {
+  a(p.test_started); a(p.creep_saved); a(p.creep_correction);
+}
 template <class A> void fields(A& a, ShearSample& s) { a(s.gamma); a(s.eps_p); a(s.eps_q); a(s.p_star); a(s.q_star); }
 template <class A> void fields(A& a, StepTally& t) {
   a(t.steps); a(t.unconverged_steps); a(t.max_iterations); a(t.sum_iterations);

@@ -98,7 +98,8 @@ std::vector<TableSpec> make_tables() {
       {"contact", false, "contact law and bond kinetics of \"steps\" stages (bonded and unbonded contacts)"},
       {"solver", false, "time step and NLGS settings"},
       {"disk", true, "one disk; repeated; ids are 0, 1, 2 ... in file order (or a [sample])"},
-      {"sample", false, "a generated sample instead of [[disk]]: random grid in a periodic box between two walls"},
+      {"sample", false, "a generated sample instead of [[disk]]: random grid in a periodic box between two walls "
+                 "(or from = an earlier run's final state)"},
       {"construction", false, "contact law of the aggregate and densify stages (all contacts, bonds form)"},
       {"initial", false, "contact law given to every contact at the start of the test (confine/shear)"},
       {"residual", false, "contact law of broken bonds and new contacts during the test (no new bond)"},
@@ -191,6 +192,11 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        [](CaseDef& c, std::size_t, const KeyValue& v) {
          c.world.solver.check_every = small_integer(v);
        }});
+  add({"solver", "creep_correction", T::Number, "dimensionless", show(solver.creep_correction), false,
+       non_negative(), {}, {},
+       "fraction of a sticking bond's creep (gap, slip, rotation drift) steered back per step, in [0, 1]"
+       " (construction stages use 0)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.creep_correction = number(v); }});
   add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, positive(), {}, {},
        "NLGS over-relaxation factor, in (0, 2); 1: plain Gauss-Seidel",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.relax = number(v); }});
@@ -254,6 +260,15 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"sample", "v_max", T::Number, "m/s", show(sample_defaults.v_max), false, non_negative(), {}, {},
        "largest initial speed (uniform in [0, v_max], random direction)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { sample(c).v_max = number(v); }});
+
+  add({"sample", "from", T::String, "-", "none", false, any_value(), {}, {},
+       "start from the final state of an earlier run: its output folder (DIR/checkpoint.bin; relative to the "
+       "case file or absolute); then the only key of [sample]",
+       [](CaseDef& c, std::size_t, const KeyValue& v) {
+         if (text(v).empty()) throw ValueRejected("a folder name (not empty)");
+         sample(c);
+         c.sample_from = text(v);
+       }});
 
   // [construction], [initial], [residual]
   add_law_keys(keys, "construction", laws_defaults.construction, construction_law);

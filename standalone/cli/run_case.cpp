@@ -72,9 +72,22 @@ Checkpoint checkpoint_to_resume(const fs::path& out_dir, std::uint64_t hash, con
     throw InputError("--resume", fmt::format("{} was written by another case (the resolved case differs: resume "
                                              "with the same case file and the same --set options)",
                                              file.string()));
-  if (c.book.stage_index > def.stages.size() || c.world.disks.size() != def.world.disks.size())
+  const std::size_t n_disks = def.start ? def.start->world->disks.size() : def.world.disks.size();
+  if (c.book.stage_index > def.stages.size() || c.world.disks.size() != n_disks)
     throw InputError("--resume", fmt::format("{} does not match the case's stages or disks", file.string()));
   return c;
+}
+
+// The world of a `sample.from` case: the saved state, with the case's own
+// contact law, bond kinetics, solver settings and gravity (the protocol
+// stages set their laws and time step when they begin).
+World world_from_start(const CaseDef& def) {
+  World world(WorldState(*def.start->world));
+  world.set_laws(def.world.bonded_law, def.world.unbonded_law);
+  world.set_kinetics(def.world.kinetics);
+  world.set_solver(def.world.solver);  // rescales the stored impulses to the case's dt
+  world.set_gravity(def.world.gravity);
+  return world;
 }
 
 // Removes the output folder if this run created it and it stayed empty.
@@ -106,7 +119,12 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
     world_holder.emplace(std::move(c.world));
     book = std::move(c.book);
   } else {
-    world_holder.emplace(def.world);  // throws InputError (overlaps, disks outside walls, ...)
+    if (def.start) {
+      world_holder.emplace(world_from_start(def));
+      book.protocol = def.start->protocol;
+    } else {
+      world_holder.emplace(def.world);  // throws InputError (overlaps, disks outside walls, ...)
+    }
     book.y_wall0_m = cli::wall_height(*world_holder);
     book.bonds_at_start = count_contacts(*world_holder).bonded;
   }

@@ -37,6 +37,10 @@ void anchor_bond(const WorldState& s, Contact& c) {
   Frame fi, fj;
   frames(s, c, fi, fj);
   const PairGeometry g = pair_geometry(s, c);
+  c.gap0 = static_cast<float>(std::max(g.gap, 0.0));
+  c.creep_t = 0.0f;
+  c.creep_r = 0.0f;
+  c.opened = 0;
   const Frame& fa = c.anchor ? fj : fi;
   const Frame& fb = c.anchor ? fi : fj;
   // B's material point at the contact: on B's surface, facing A.
@@ -72,6 +76,11 @@ int break_bonds(WorldState& s) {
   int broken = 0;
   for (Contact& c : s.contacts) {
     if (!c.bonded) continue;
+    if (c.opened) {
+      // Opened at full tension this step: the bond now holds the new gap.
+      c.gap0 = static_cast<float>(std::max(pair_geometry(s, c).gap, 0.0));
+      c.opened = 0;
+    }
     const double l = c.j < 0 ? 2.0 * s.disks.r[c.i] : s.disks.r[c.i] + s.disks.r[c.j];
     if (bond_displacement(s, c) > s.kinetics.omega * l) {
       c.bonded = 0;  // for good: the contact takes the unbonded (residual) law

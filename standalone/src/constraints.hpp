@@ -19,7 +19,7 @@
 
 namespace cemcd::detail {
 
-// 112 bytes. The lever arms come with the bodies (SolverBody::r). The inverse
+// 128 bytes. The lever arms come with the bodies (SolverBody::r). The inverse
 // of the sticking block is precomputed in single precision: it only has to be
 // a good preconditioner, since the accepted impulses satisfy u' = 0 exactly at
 // the fixed point whatever its rounding (and every slide/roll case is solved
@@ -33,7 +33,9 @@ struct Constraint {
   double nx = 0.0, ny = 0.0;  // unit normal i -> j
   double mu = 0.0;            // sliding friction coefficient
   double mur = 0.0;           // rolling threshold length mu_r * l, m (0: no rolling resistance)
-  double bias = 0.0;          // added to u_n: gap/dt unbonded (predicted gap), min(gap,0)/dt bonded, m/s
+  double bias = 0.0;          // added to u_n: gap/dt unbonded (predicted gap), (gap - gap0)/dt bonded, m/s
+  double bias_t = 0.0;        // added to u_t: creep_t/dt (bonded), m/s
+  double bias_r = 0.0;        // added to w_r: creep_r/dt (bonded), rad/s
   double fa = 0.0;            // tensile impulse threshold f_a dt (0 unless bonded), N s/m
   double p[3] = {0.0, 0.0, 0.0};  // accumulated impulses (n, t, r)
 };

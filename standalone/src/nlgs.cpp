@@ -20,8 +20,8 @@ struct LocalVelocity {
 
 inline LocalVelocity local_velocity(const Constraint& c, const SolverBody& A, const SolverBody& B) {
   const double dvx = B.vx - A.vx, dvy = B.vy - A.vy;
-  return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * B.r - A.w * A.r,
-          A.w - B.w};
+  return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * B.r - A.w * A.r + c.bias_t,
+          A.w - B.w + c.bias_r};
 }
 
 // The exact local solution for the current velocities, into p_new.
@@ -105,8 +105,17 @@ void prepare(const WorldState& s, std::vector<Constraint>& out) {
       c.mu = law.mu_s;
       c.mur = law.mu_r * g.l;
       // Unbonded: predicted gap (apart at the end of the step => no force).
-      // Bonded: the cement holds the present gap; only an overlap is corrected.
-      c.bias = (ct.bonded ? std::min(g.gap, 0.0) : g.gap) / dt;
+      // Bonded: the cement holds its gap, slip and rotation: the creep of the
+      // previous steps (NLGS round-off) is steered back within one step.
+      if (ct.bonded) {
+        // Overlaps are always removed in full; the creep by the fraction beta.
+        const double beta = s.solver.creep_correction;
+        c.bias = (beta * (g.gap - ct.gap0) + (1.0 - beta) * std::min(g.gap, 0.0)) / dt;
+        c.bias_t = beta * ct.creep_t / dt;
+        c.bias_r = beta * ct.creep_r / dt;
+      } else {
+        c.bias = g.gap / dt;
+      }
       invert_block(delassus(A, B, c.nx, c.ny, A.r, B.r), c.mur > 0.0, c.k);
       c.p[0] = ct.impulse[0];
       c.p[1] = ct.impulse[1];
@@ -188,11 +197,27 @@ Residual check(const std::vector<Constraint>& cs, const std::vector<SolverBody>&
 }
 
 void store(const std::vector<Constraint>& cs, WorldState& s) {
+  const double dt = s.solver.dt;
+  const std::vector<SolverBody>& bodies = s.disks.solver;
   for (const Constraint& c : cs) {
-    double* imp = s.contacts[c.contact].impulse;
-    imp[0] = c.p[0];
-    imp[1] = c.p[1];
-    imp[2] = c.p[2];
+    Contact& ct = s.contacts[c.contact];
+    ct.impulse[0] = c.p[0];
+    ct.impulse[1] = c.p[1];
+    ct.impulse[2] = c.p[2];
+    if (!ct.bonded) continue;
+    // Creep of the step: the end-of-step local velocities with the biases
+    // (what the bond actually did relative to where it should be), unless
+    // the component sat at its threshold (plastic motion: the bond keeps it).
+    const LocalVelocity u = local_velocity(c, bodies[c.a], bodies[c.b]);
+    const double S = c.p[0] + c.fa;
+    const double eps = 1e-9;
+    const bool open = S <= eps * (c.fa + std::abs(c.p[0]));
+    const bool slide = open || std::abs(c.p[1]) >= (1.0 - eps) * c.mu * S;
+    const bool roll = open || c.mur <= 0.0 || std::abs(c.p[2]) >= (1.0 - eps) * c.mur * S;
+    ct.creep_t = slide ? 0.0f : static_cast<float>(dt * u.ut);
+    ct.creep_r = roll ? 0.0f : static_cast<float>(dt * u.wr);
+    // gap0: re-read after the positions move (bonds stage), when open.
+    ct.opened = open ? 1 : 0;
   }
 }
 

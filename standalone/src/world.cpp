@@ -65,6 +65,8 @@ void check_definition(const WorldDef& def) {
   require(s.check_every >= 1, "solver.check_every", "got " + std::to_string(s.check_every) + ", expected >= 1");
   require(std::isfinite(s.relax) && s.relax > 0.0 && s.relax < 2.0, "solver.relax",
           "got " + num(s.relax) + ", expected an over-relaxation factor in (0, 2)");
+  require(std::isfinite(s.creep_correction) && s.creep_correction >= 0.0 && s.creep_correction <= 1.0,
+          "solver.creep_correction", "got " + num(s.creep_correction) + ", expected a fraction in [0, 1]");
   require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
           "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
 

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "cemcd/analysis.hpp"
@@ -18,8 +20,9 @@ using namespace cemcd;
 
 namespace {
 
-constexpr int kDisks = 144;  // 12 x 12 grid
+constexpr int kDisks = 256;  // 16 x 16 grid
 constexpr double kScale = 3000.0;  // h sigma_a of the initial law, Pa
+constexpr double kDensify = 0.01;  // sigma* of the densification
 
 struct Built {
   WorldState state;
@@ -60,7 +63,7 @@ Built build(const ProtocolLaws& laws, std::uint64_t seed) {
   run_stage(w, agg, laws, ps);
   StageSpec den;
   den.kind = StageKind::Densify;
-  den.sigma_star = 0.01;
+  den.sigma_star = kDensify;
   den.max_time = 100.0;
   run_stage(w, den, laws, ps);
   Built b;
@@ -146,6 +149,10 @@ TEST_F(PaperTrends, CementedSampleIsLooserThanTheCohesionlessReference) {
 TEST_F(PaperTrends, RigidPlasticPeakThenSofteningWithNearlyConstantMeanStress) {
   const ShearTest t = shear(*cemented_, cemented_laws(), 0.02, 0.3);
   ASSERT_GT(t.history.size(), 20u);
+  if (std::getenv("CEMCD_TREND_DUMP"))
+    for (std::size_t k = 0; k < t.history.size(); ++k)
+      std::printf("g=%.3f eq=%.4f ep=%.4f p=%.4f q=%.4f kappa=%.3f\n", t.history[k].gamma, t.history[k].eps_q,
+                  t.history[k].eps_p, t.history[k].p_star, t.history[k].q_star, t.kappa[k]);
   const YieldPoint y = find_yield(t.history);
   ASSERT_TRUE(y.found);
   // q* rises to its peak with almost no strain (rigid-plastic) ...

@@ -74,6 +74,8 @@ struct StageProgress {
 // Whether the shear test's parameters were assigned (confine or shear did it).
 struct ProtocolState {
   bool test_started = false;
+  bool creep_saved = false;
+  double creep_correction = 0.0;  // the case's solver.creep_correction (construction stages use 0)
 };
 
 // Applies the stage's setting to the world (laws, bond creation, wall

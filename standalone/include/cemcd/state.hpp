@@ -67,7 +67,8 @@ struct Contact {
   std::int32_t shift = 0;  // periodic image of j: x_j + shift * width
   std::uint8_t bonded = 0; // 1: intact cemented bond
   std::uint8_t anchor = 0; // bond zone fixed to 0: i, 1: j (flips when bodies are renumbered)
-  std::uint8_t pad[2] = {0, 0};
+  std::uint8_t opened = 0; // bonded and opened at full tension during the last step
+  std::uint8_t pad = 0;
   // Bond (paper Fig. 6b), with A the anchor and B the other body: the
   // material point of B at the contact when the bond formed, in B's body
   // frame, and where it was then in A's body frame. The bond breaks once that
@@ -77,6 +78,16 @@ struct Contact {
   // ~5e-10 m at a radius of 5e-3 m.
   float point_b[2] = {0.0f, 0.0f};  // m
   float ref_a[2] = {0.0f, 0.0f};    // m
+  // Creep of an intact bond while it sticks (numerical, from the NLGS
+  // tolerance): the gap it holds, and the tangential slip and relative
+  // rotation accumulated since it last moved at a threshold. The next step
+  // steers them back (a rigid bond does not creep); a component that moved at
+  // its threshold (opening at f_a, sliding, rolling) is reset, so plastic
+  // motion stays and counts towards Omega.
+  float gap0 = 0.0f;                // m
+  float creep_t = 0.0f;             // m
+  float creep_r = 0.0f;             // rad
+  float pad2 = 0.0f;
   // Accumulated impulses of the last step: normal (compression positive),
   // tangential (on j along t = perp(n)), rolling (couple on i; -couple on j).
   double impulse[3] = {0.0, 0.0, 0.0};  // N s/m, N s/m, N s

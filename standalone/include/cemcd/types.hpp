@@ -58,6 +58,12 @@ struct SolverSettings {
   int check_every = 5;    // NLGS sweeps between two convergence checks
   double relax = 1.0;     // NLGS over-relaxation of sticking updates, in (0, 2); 1 = plain Gauss-Seidel (see README: >1 fails on some indeterminate bonded systems), dimensionless
   double verlet_margin = 0.1;  // neighbour-list margin / smallest diameter, dimensionless
+  // Fraction of an intact bond's creep (gap, slip and rotation drift while it
+  // sticks, left by the NLGS tolerance) steered back at the next step. Without
+  // it the drift of a loaded sample at rest accumulates until bonds leave
+  // Omega and the sample collapses spontaneously; 1 (full correction) heats
+  // moving clusters. Dimensionless, in [0, 1].
+  double creep_correction = 0.2;
 };
 
 // One disk as given by a case file. Ids are the order of definition.
