@@ -10,8 +10,8 @@ exe="$build/standalone/cemcd"
 echo "| disks | contacts | ns / contact update | ms / step | sweeps / step | ms / sweep | bytes / disk (state + scratch) | peak RSS bytes / disk |"
 echo "|---:|---:|---:|---:|---:|---:|---:|---:|"
 for n in "${sizes[@]}"; do
-  steps=5; ((n >= 1000000)) && steps=2
-  "$exe" bench --disks "$n" --steps "$steps" --sweeps 100 --json | /usr/bin/python3 -c '
+  steps=5; sweeps=100; ((n >= 100000)) && steps=2; ((n >= 1000000)) && { steps=1; sweeps=20; }
+  "$exe" bench --disks "$n" --steps "$steps" --sweeps "$sweeps" --json | /usr/bin/python3 -c '
 import json, sys
 j = json.loads(sys.stdin.read())
 ms_sweep = j["ms_per_step"] / max(j["iterations_per_step"], 1)
