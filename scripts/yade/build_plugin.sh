@@ -31,7 +31,31 @@ T0=$(date +%s)
         || { cat "$bld.configure.log" >&2; echo "build_plugin: cmake configure failed" >&2; exit 1; }
     cmake --build "$bld" -j "$(nproc)" 2>&1 | tail -n 40
     [ "${PIPESTATUS[0]}" = 0 ] || { echo "build_plugin: build failed" >&2; exit 1; }
-    cmake --install "$bld" >/dev/null
+    # Install into a staging dir first and check that YADE still starts with
+    # the new libraries: a .so in the shadow root that fails to load would
+    # abort every later YADE run (rc 134), so a bad one is never left there.
+    stage="$bld.stage"
+    rm -rf "$stage"
+    cmake --install "$bld" --prefix "$stage" >/dev/null
+    newlibs=()
+    for so in "$stage"/lib*.so; do [ -e "$so" ] && newlibs+=("$(basename "$so")"); done
+    [ ${#newlibs[@]} -gt 0 ] || { echo "build_plugin: nothing was installed" >&2; exit 1; }
+    for lib in "${newlibs[@]}"; do
+        [ -e "$dest/$lib" ] && mv -f "$dest/$lib" "$dest/.$lib.previous"
+        cp -f "$stage/$lib" "$dest/$lib.tmp" && mv -f "$dest/$lib.tmp" "$dest/$lib"
+    done
+    if ! YADE_PREFIX="$prefix" OMP_NUM_THREADS=1 PYTHONPATH=/usr/lib/x86_64-linux-gnu/yade-double/py \
+            timeout 120 python3 -c "import yade" >"$bld.loadcheck.log" 2>&1; then
+        cat "$bld.loadcheck.log" >&2
+        for lib in "${newlibs[@]}"; do
+            rm -f "$dest/$lib"
+            [ -e "$dest/.$lib.previous" ] && mv -f "$dest/.$lib.previous" "$dest/$lib"
+        done
+        echo "build_plugin: YADE does not start with the new ${newlibs[*]}: removed (previous version restored)" >&2
+        exit 1
+    fi
+    for lib in "${newlibs[@]}"; do rm -f "$dest/.$lib.previous"; done
+    rm -rf "$stage"
     for so in "$dest"/lib*.so; do
         [ -e "$so" ] || continue
         echo "installed: ${so#/src/cemcd/}"

@@ -106,10 +106,11 @@ def sample_scene(n, seed=1, d_mean=0.01, material=None, density=2600.0, label='c
     return eng
 
 
-def run_stage(eng, kind, series=None, row_every=None, progress_every=None, **stage_kw):
+def run_stage(eng, kind, series=None, row_every=None, progress_every=None, row_gamma=SHEAR_ROW_GAMMA, **stage_kw):
     """Begin a core stage and step it to its end, writing rows as the standalone
     program does (protocol stages: every 100 steps; shear: every 0.005 of gamma;
-    both: at the end; row_every=K: every K steps). Returns the last row."""
+    both: at the end; row_every=K: every K steps; row_gamma: the shear's row
+    interval in gamma). Returns the last row."""
     info = eng.beginStage(kind, **stage_kw)
     every = row_every or PROTOCOL_ROW_STEPS
     next_k = 1
@@ -120,9 +121,9 @@ def run_stage(eng, kind, series=None, row_every=None, progress_every=None, **sta
         if series is not None:
             if kind == 'shear' and row_every is None:
                 g = eng.stageGamma
-                if g >= next_k * SHEAR_ROW_GAMMA:
+                if g >= next_k * row_gamma:
                     series.record(eng)
-                    while next_k * SHEAR_ROW_GAMMA <= g:
+                    while next_k * row_gamma <= g:
                         next_k += 1
             elif eng.stageSteps % every == 0:
                 series.record(eng)

@@ -9,7 +9,8 @@
 # Plugins are those installed by build_plugin.sh in the shadow plugin root
 # (YADE_PREFIX); one OpenMP thread, passive waiting (on 2 cores a second
 # thread gives nothing and busy-waiting is 30x slower). YADE listens on TCP
-# 9000/21000, so runs are serialized with a lock. Exit status: YADE's.
+# 9000/21000, so `yade -x` runs are serialized with a lock (--python runs open
+# no port and are not, unless CEMCD_YADE_LOCK=1). Exit status: YADE's.
 set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)"
 REPO="$(cd "$HERE/../.." && pwd -P)"
@@ -30,7 +31,9 @@ exec "$HERE/in_chroot.sh" bash -c '
     mode="$1"; shift
     if [ "$mode" = python ]; then
         export PYTHONPATH="/usr/lib/x86_64-linux-gnu/yade-double/py${PYTHONPATH:+:$PYTHONPATH}"
-        exec flock /var/lock/cemcd-yade.lock python3 "$@"
+        # No TCP ports in this mode: no lock (set CEMCD_YADE_LOCK=1 to serialize anyway).
+        [ -n "${CEMCD_YADE_LOCK:-}" ] && exec flock /var/lock/cemcd-yade.lock python3 "$@"
+        exec python3 "$@"
     fi
     exec flock /var/lock/cemcd-yade.lock yade -n -j "$OMP_NUM_THREADS" -x "$@"
 ' _ "$MODE" "$SCRIPT" "$@"

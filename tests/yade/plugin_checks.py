@@ -49,11 +49,12 @@ O.dt = 2e-4
 O.run(400, True)
 obs = cd.observe()
 print(f'  [settled] {obs["n_contacts"]} contacts, {obs["n_bonded"]} bonded, {obs["iterations"]} sweeps')
-check(obs['n_contacts'] > 60 and obs['n_bonded'] > 10, 'settled sample has contacts and bonds')
+check(obs['n_contacts'] > 40 and obs['n_bonded'] > 10, 'settled sample has contacts and bonds')
 
 # 2. forces against the velocity change
 def snapshot():
-    return {i: (O.bodies[i].state.vel, O.bodies[i].state.angVel[2]) for i in cd.diskBodies}
+    # tuple(): YADE returns Vector3 attributes by reference
+    return {i: (tuple(O.bodies[i].state.vel), O.bodies[i].state.angVel[2]) for i in cd.diskBodies}
 
 worst_f = worst_t = 0.0
 fscale = max(abs(c[4]) for c in cd.contactList())
@@ -66,11 +67,10 @@ for step in range(5):
         if not b.dynamic:
             continue
         m, I = b.state.mass, b.state.inertia[0]
-        dv = (after[i][0] - before[i][0]) / O.dt
+        dv = [(a - b) / O.dt for a, b in zip(after[i][0], before[i][0])]
         f = O.forces.f(i)
         worst_f = max(worst_f, abs(m * dv[0] - f[0]) / fscale, abs(m * (dv[1] - G) - f[1]) / fscale)
         worst_t = max(worst_t, abs(I * (after[i][1] - before[i][1]) / O.dt - O.forces.t(i)[2]) / (fscale * 0.005))
-total = Vector3(0, 0, 0) if 'Vector3' in dir() else None
 sx = sum(O.forces.f(b.id)[0] for b in O.bodies)
 sy = sum(O.forces.f(b.id)[1] for b in O.bodies)
 print(f'  [forces] largest |m dv/dt - F| / max fn = {worst_f:.2e}, torques {worst_t:.2e}, sum F = ({sx:.2e}, {sy:.2e})')

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iostream>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -26,7 +27,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((CemcdMat)(CemcdPhys)(Ip2_CemcdMat_CemcdMat_CemcdPhys)(CemcdEngine));
+YADE_PLUGIN((CemcdMat)(CemcdPhys)(Ip2_CemcdMat_CemcdMat_CemcdPhys)(CemcdEngine)(CemcdStressWall));
 
 namespace py = ::boost::python;
 using cemcd::yade_bridge::EngineSnapshot;
@@ -426,6 +427,7 @@ void CemcdEngine::writeBack()
 	const cemcd::Disks&      d = s.disks;
 	const std::size_t        n = d.size();
 	if (diskBodies.size() != n) fail("diskBodies does not match the World (bodies changed?)");
+	std::vector<double> radius(n), vx(n), vy(n); // by core id: radius, velocity used by the last step
 	for (std::size_t k = 0; k < n; ++k) {
 		const shared_ptr<Body>& b = Body::byId(diskBodies[d.id[k]], scene);
 		if (!b) fail("disk body " + std::to_string(diskBodies[d.id[k]]) + " was erased");
@@ -436,6 +438,9 @@ void CemcdEngine::writeBack()
 		st.ori                      = Quaternionr(AngleAxisr(d.theta[k], Vector3r::UnitZ()));
 		st.vel                      = Vector3r(sb.vx, sb.vy, 0.0);
 		st.angVel                   = Vector3r(0.0, 0.0, (f & (cemcd::kOnBottomWall | cemcd::kOnTopWall)) ? 0.0 : sb.w);
+		radius[d.id[k]]             = d.r[k];
+		vx[d.id[k]]                 = (f & cemcd::kFixed) ? 0.0 : sb.vx;
+		vy[d.id[k]]                 = (f & cemcd::kFixed) ? 0.0 : sb.vy;
 	}
 	if (topWallId >= 0 && s.top.present && std::isnan(topWall)) {
 		const shared_ptr<Body>& b = Body::byId(topWallId, scene);
@@ -457,11 +462,21 @@ void CemcdEngine::writeBack()
 		if (j >= 0) return diskBodies[j];
 		return j == cemcd::kBottomWall ? bottomWallId : topWallId;
 	};
-	std::vector<double> radius(n);
-	for (std::size_t k = 0; k < n; ++k) radius[d.id[k]] = d.r[k];
+	const double dt = s.solver.dt;
 	for (const cemcd::ContactView& c : cs) {
-		const double                           rj = c.j >= 0 ? radius[c.j] : 0.0;
-		const cemcd::yade_bridge::ContactForces F  = cemcd::yade_bridge::contact_forces(c, radius[c.i], rj);
+		const double rj = c.j >= 0 ? radius[c.j] : 0.0;
+		// The impulses acted along the normal of the step's start; contacts()
+		// reports the normal of its end (as contacts.csv and the stress do).
+		// Forces on the bodies use the former, so that O.forces is exactly
+		// what moved them: branch at the start = branch now - dt (v_j - v_i).
+		cemcd::ContactView c0 = c;
+		if (c.j >= 0) {
+			const double bx = c.branch.x - dt * (vx[c.j] - vx[c.i]);
+			const double by = c.branch.y - dt * (vy[c.j] - vy[c.i]);
+			const double len = std::hypot(bx, by);
+			if (len > 0) c0.n = cemcd::Vec2 { bx / len, by / len };
+		}
+		const cemcd::yade_bridge::ContactForces F  = cemcd::yade_bridge::contact_forces(c0, radius[c.i], rj);
 		const int                              bi = diskBodies[c.i], bj = body_of(c.j);
 		scene->forces.addForce(bi, Vector3r(-F.fx, -F.fy, 0.0));
 		scene->forces.addTorque(bi, Vector3r(0.0, 0.0, F.ti));
@@ -540,6 +555,29 @@ void CemcdEngine::writeBack()
 		const shared_ptr<Interaction> I = scene->interactions->find(pr.first, pr.second);
 		if (I) scene->interactions->erase(pr.first, pr.second, I->linIx);
 	}
+}
+
+// ------------------------------------------------------ CemcdStressWall ----
+void CemcdStressWall::action()
+{
+	if (wallId < 0) return;
+	const shared_ptr<Body>& w = Body::byId(wallId, scene);
+	if (!w) throw std::runtime_error("CemcdStressWall: no body " + std::to_string(wallId));
+	scene->forces.sync();
+	Real fy = scene->forces.getForce(wallId)[1];
+	for (int id : attached) fy += scene->forces.getForce(id)[1];
+	forceY = fy;
+	if (std::isnan(sigma)) vy = 0.0;
+	else
+		vy += scene->dt * (fy - sigma * width) / mass;
+	w->state->vel = Vector3r(vx, vy, 0.0);
+	for (int id : attached) {
+		const shared_ptr<Body>& b = Body::byId(id, scene);
+		if (!b) continue;
+		b->state->vel    = Vector3r(vx, vy, 0.0);
+		b->state->angVel = Vector3r::Zero();
+	}
+	xShift += scene->dt * vx;
 }
 
 // --------------------------------------------------------------- python ----
@@ -787,8 +825,24 @@ void CemcdEngine::postLoad(CemcdEngine&)
 {
 	if (worldBlob.empty()) return;
 	if (!impl_) impl_ = std::make_shared<CemcdEngineImpl>();
-	EngineSnapshot snap = cemcd::yade_bridge::decode(worldBlob);
+	EngineSnapshot snap;
+	try {
+		snap = cemcd::yade_bridge::decode(worldBlob);
+	} catch (const std::exception& e) {
+		// Not fatal: the World is rebuilt from the bodies at the next step;
+		// bonds, contact impulses and the stage in progress are lost.
+		worldBlob.clear();
+		loadWarning = std::string(e.what()) + "; the World will be rebuilt from the bodies (bonds per bondCreation, "
+		                                      "contact history and stage lost)";
+		std::cerr << "CemcdEngine: WARNING: " << loadWarning << std::endl;
+		impl_->world.reset();
+		impl_->mat.reset();
+		impl_->stage_active = false;
+		stage               = "";
+		return;
+	}
 	worldBlob.clear();
+	loadWarning.clear();
 	CemcdEngineImpl& m = *impl_;
 	m.world            = std::make_unique<cemcd::World>(std::move(snap.state));
 	m.stage_active     = snap.stage_active;

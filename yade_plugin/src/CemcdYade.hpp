@@ -19,6 +19,9 @@
 
 #include <limits>
 #include <memory>
+
+#include "cemcd/protocol.hpp" // the core's defaults (plain C++)
+#include "cemcd/types.hpp"
 #include <string>
 #include <vector>
 
@@ -37,18 +40,18 @@ public:
 		"(h, sigma_a, mu_s, mu_r) go to every contact at the start of a test, 'residual_*' ones to broken bonds and "
 		"new contacts; the construction law is (h, sigma_a, mu_s, construction_mu_r). Density (Material.density, "
 		"kg/m^3) gives the disk masses rho*pi*r^2 per unit thickness. All disks of one engine must share one "
-		"parameter set.",
-		((Real,h,0.1,,"bond width / l, dimensionless (initial law)"))
-		((Real,sigma_a,30e3,,"tensile strength of the cement, Pa (initial law)"))
-		((Real,mu_s,0.3,,"sliding friction coefficient (initial and construction law)"))
-		((Real,mu_r,0.0167,,"rolling friction coefficient (initial law)"))
-		((Real,delta_c,0.005,,"bond creation gap / l"))
-		((Real,omega,0.005,,"radius of the bond rupture zone / l"))
-		((Real,residual_h,0.0,,"h of the residual law"))
-		((Real,residual_sigma_a,0.0,,"sigma_a of the residual law, Pa"))
-		((Real,residual_mu_s,0.3,,"mu_s of the residual law"))
-		((Real,residual_mu_r,0.0,,"mu_r of the residual law"))
-		((Real,construction_mu_r,0.0,,"mu_r of the construction law (paper: 0)")),
+		"parameter set. Defaults: the core's (cemcd::ProtocolLaws, BondKinetics).",
+		((Real,h,cemcd::ProtocolLaws{}.initial.h,,"bond width / l, dimensionless (initial law)"))
+		((Real,sigma_a,cemcd::ProtocolLaws{}.initial.sigma_a,,"tensile strength of the cement, Pa (initial law)"))
+		((Real,mu_s,cemcd::ProtocolLaws{}.initial.mu_s,,"sliding friction coefficient (initial and construction law)"))
+		((Real,mu_r,cemcd::ProtocolLaws{}.initial.mu_r,,"rolling friction coefficient (initial law)"))
+		((Real,delta_c,cemcd::BondKinetics{}.delta_c,,"bond creation gap / l"))
+		((Real,omega,cemcd::BondKinetics{}.omega,,"radius of the bond rupture zone / l"))
+		((Real,residual_h,cemcd::ProtocolLaws{}.residual.h,,"h of the residual law"))
+		((Real,residual_sigma_a,cemcd::ProtocolLaws{}.residual.sigma_a,,"sigma_a of the residual law, Pa"))
+		((Real,residual_mu_s,cemcd::ProtocolLaws{}.residual.mu_s,,"mu_s of the residual law"))
+		((Real,residual_mu_r,cemcd::ProtocolLaws{}.residual.mu_r,,"mu_r of the residual law"))
+		((Real,construction_mu_r,cemcd::ProtocolLaws{}.construction.mu_r,,"mu_r of the construction law (paper: 0)")),
 		/*ctor*/ createIndex(); density = 2600;
 	);
 	// clang-format on
@@ -141,14 +144,14 @@ public:
 		((std::string,bondCreation,"touching",,"'never', 'touching' (contacts within delta_c when the World is built, or on bondClosePairs(), are bonded) or 'always' (also every new contact within delta_c)"))
 		((std::string,lawSet,"single",,"which laws of the CemcdMat apply: 'single' (the initial parameters h, sigma_a, mu_s, mu_r for bonded and unbonded contacts; f_a only on bonds), 'construction' (h, sigma_a, mu_s, construction_mu_r for all contacts), 'test' (initial law on bonds, residual law on the others)"))
 		((Vector3r,gravity,Vector3r::Zero(),,"gravity, m/s^2 (x and y used)"))
-		((Real,tol,1e-6,,"NLGS tolerance: quadratic mean of impulse changes / mean impulse"))
-		((Real,tolMax,1e-4,,"NLGS tolerance: largest impulse change / mean impulse"))
-		((int,maxIter,2000,,"NLGS sweeps per step at most"))
-		((int,checkEvery,5,,"NLGS sweeps between two convergence checks"))
-		((Real,relax,1.5,,"NLGS over-relaxation factor in (0, 2)"))
-		((Real,verletMargin,0.1,,"neighbour-list margin / smallest diameter"))
-		((Real,stressScale,3000.0,,"scale of sigma*, p*, q*, Pa (the paper's h*sigma_a = 3 kPa, also for the cohesionless reference)"))
-		((Real,dMean,0.01,,"mean diameter <d>, m (time-step rule of the stages, inertia number)"))
+		((Real,tol,cemcd::SolverSettings{}.tol,,"NLGS tolerance: quadratic mean of impulse changes / mean impulse"))
+		((Real,tolMax,cemcd::SolverSettings{}.tol_max,,"NLGS tolerance: largest impulse change / mean impulse"))
+		((int,maxIter,cemcd::SolverSettings{}.max_iter,,"NLGS sweeps per step at most"))
+		((int,checkEvery,cemcd::SolverSettings{}.check_every,,"NLGS sweeps between two convergence checks"))
+		((Real,relax,cemcd::SolverSettings{}.relax,,"NLGS over-relaxation factor in (0, 2)"))
+		((Real,verletMargin,cemcd::SolverSettings{}.verlet_margin,,"neighbour-list margin / smallest diameter"))
+		((Real,stressScale,cemcd::ProtocolLaws{}.stress_scale,,"scale of sigma*, p*, q*, Pa (the paper's h*sigma_a = 3 kPa, also for the cohesionless reference)"))
+		((Real,dMean,cemcd::ProtocolLaws{}.d_mean,,"mean diameter <d>, m (time-step rule of the stages, inertia number)"))
 		((Real,bottomWall,NaN,,"y of the bottom wall surface, m; NaN: from the bottom Box body"))
 		((Real,topWall,NaN,,"y of the top wall surface, m; NaN: from the top Box body"))
 		((Real,periodicWidth,NaN,,"periodic width in x, m; NaN: O.cell's x size if O.periodic, else not periodic"))
@@ -167,6 +170,7 @@ public:
 		((Real,stageGamma,0.0,Attr::readonly,"shear strain of the present stage so far: (x shift of the top wall since the stage start) / wall height"))
 		((int,iterations,0,Attr::readonly,"NLGS sweeps of the last step"))
 		((bool,converged,true,Attr::readonly,"the last step's NLGS converged"))
+		((std::string,loadWarning,"",Attr::readonly,"why the last O.load could not restore the World (then rebuilt from the bodies), '' if it did"))
 		((std::string,worldBlob,"",Attr::hidden,"the World's state while saving (empty otherwise)")),
 		/*ctor*/,
 		/*py*/
@@ -204,5 +208,33 @@ private:
 	void mirrorReport();
 };
 REGISTER_SERIALIZABLE(CemcdEngine);
+
+// Not contact dynamics: a boundary controller for YADE's own soft-DEM runs
+// that mirror the paper's protocol (scripts/yade/soft_dem_shear.py): the top
+// wall (a non-dynamic body) moves vertically under a constant stress with its
+// own mass, and horizontally at an imposed velocity; attached disks (those
+// touching it when the shear starts) move rigidly with it. Place it after the
+// InteractionLoop and before NewtonIntegrator (which then moves the
+// non-dynamic wall and disks with the velocities set here).
+class CemcdStressWall : public GlobalEngine {
+public:
+	virtual ~CemcdStressWall() {};
+	void action() override;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS(CemcdStressWall,GlobalEngine,
+		"Stress-controlled top wall for soft-DEM comparisons with :yref:`CemcdEngine` (semi-implicit Euler on the wall's vertical motion: vy += dt (F_y - sigma*width)/mass, F_y the force of the contacts on the wall and on the attached bodies). Attached bodies and the wall move at (vx, vy); attached bodies do not rotate.",
+		((int,wallId,-1,,"id of the wall body (made non-dynamic by the script)"))
+		((Real,sigma,NaN,,"imposed stress, Pa, compression positive; NaN: the wall is held (vy = 0)"))
+		((Real,width,0.0,,"length of the wall that carries the stress (the periodic width), m"))
+		((Real,mass,1.0,,"mass of the wall, kg (per unit thickness)"))
+		((Real,vx,0.0,,"imposed horizontal velocity, m/s"))
+		((std::vector<int>,attached,,,"bodies moving rigidly with the wall"))
+		((Real,vy,0.0,,"present vertical velocity of the wall, m/s"))
+		((Real,xShift,0.0,,"accumulated horizontal displacement, m"))
+		((Real,forceY,0.0,Attr::readonly,"F_y of the last step (contacts on the wall and the attached bodies), N"))
+	);
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(CemcdStressWall);
 
 } // namespace yade

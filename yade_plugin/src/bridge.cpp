@@ -12,22 +12,20 @@ namespace {
 constexpr const char* kMagic = "cemcd-yade-1:";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The codec copies these structs byte for byte (same machine, same build):
-// they must stay plain data. Their sizes are pinned so that a field added to
-// the core's state breaks this build instead of being silently not saved;
-// update the codec (and the sizes) together.
+// The codec copies the plain-data structs (Contact, SolverBody, Wall, ...)
+// byte for byte (same machine, same build), so fields added to them travel
+// automatically; they must stay trivially copyable. The aggregates whose
+// members it lists one by one (WorldState, Disks, StageProgress) have their
+// sizes pinned, so that a member added there breaks this build instead of
+// being silently not saved: update the codec and the sizes together.
 template <class T>
 constexpr bool plain = std::is_trivially_copyable_v<T>;
 static_assert(plain<Vec2> && plain<ContactLaw> && plain<BondKinetics> && plain<SolverSettings> && plain<SolverBody> &&
               plain<ExternalLoad> && plain<Wall> && plain<Contact> && plain<Counters> && plain<StageSpec> &&
               plain<ProtocolState> && plain<ProtocolLaws>);
-static_assert(sizeof(Contact) == 56, "cemcd::Contact changed: update yade_plugin/src/bridge.cpp");
-static_assert(sizeof(SolverBody) == 56, "cemcd::SolverBody changed: update yade_plugin/src/bridge.cpp");
-static_assert(sizeof(Wall) == 48, "cemcd::Wall changed: update yade_plugin/src/bridge.cpp");
-static_assert(sizeof(Counters) == 64, "cemcd::Counters changed: update yade_plugin/src/bridge.cpp");
-static_assert(sizeof(SolverSettings) == 48, "cemcd::SolverSettings changed: update yade_plugin/src/bridge.cpp");
 static_assert(sizeof(Disks) == 8 * 24, "cemcd::Disks changed: update yade_plugin/src/bridge.cpp");
-static_assert(sizeof(WorldState) == 552,
+static_assert(sizeof(WorldState) == 16 + 8 + 8 + 8 + 2 * sizeof(Wall) + 2 * sizeof(ContactLaw) + sizeof(BondKinetics) +
+                                        sizeof(SolverSettings) + sizeof(Disks) + 24 + sizeof(Counters),
               "cemcd::WorldState changed: update yade_plugin/src/bridge.cpp");
 static_assert(sizeof(StageProgress) == 144, "cemcd::StageProgress changed: update yade_plugin/src/bridge.cpp");
 
@@ -133,11 +131,22 @@ void snapshot_io(IO& io, E& e) {
 
 }  // namespace
 
+// The byte layout of what encode() copies raw: a state saved by a plugin
+// built from another core version is refused with a clear message instead of
+// being misread.
+std::string layout_signature() {
+  return "c" + std::to_string(sizeof(Contact)) + "b" + std::to_string(sizeof(SolverBody)) + "w" +
+         std::to_string(sizeof(Wall)) + "s" + std::to_string(sizeof(SolverSettings)) + "n" +
+         std::to_string(sizeof(Counters)) + "l" + std::to_string(sizeof(ContactLaw)) + "k" +
+         std::to_string(sizeof(BondKinetics)) + "p" + std::to_string(sizeof(StageSpec)) + "L" +
+         std::to_string(sizeof(ProtocolLaws)) + ":";
+}
+
 std::string encode(const EngineSnapshot& s) {
   Writer w;
   snapshot_io(w, s);
   static const char* hex = "0123456789abcdef";
-  std::string out(kMagic);
+  std::string out = std::string(kMagic) + layout_signature();
   out.reserve(out.size() + 2 * w.bytes.size());
   for (unsigned char c : w.bytes) {
     out.push_back(hex[c >> 4]);
@@ -147,9 +156,14 @@ std::string encode(const EngineSnapshot& s) {
 }
 
 EngineSnapshot decode(const std::string& text) {
-  const std::size_t m = std::strlen(kMagic);
-  if (text.compare(0, m, kMagic) != 0 || (text.size() - m) % 2 != 0)
-    throw std::runtime_error("cemcd engine state: not written by this plugin version");
+  const std::string head = std::string(kMagic) + layout_signature();
+  const std::size_t m = head.size();
+  if (text.compare(0, std::strlen(kMagic), kMagic) != 0)
+    throw std::runtime_error("cemcd engine state: not written by the cemcd plugin");
+  if (text.compare(0, m, head) != 0 || (text.size() - m) % 2 != 0)
+    throw std::runtime_error("cemcd engine state: written by a plugin built from another core version (layout " +
+                             text.substr(std::strlen(kMagic), text.find(':', std::strlen(kMagic)) - std::strlen(kMagic)) +
+                             ", this build " + layout_signature() + ")");
   auto nib = [](char c) -> int {
     if (c >= '0' && c <= '9') return c - '0';
     if (c >= 'a' && c <= 'f') return c - 'a' + 10;

@@ -1,0 +1,461 @@
+#!/usr/bin/python3
+"""The figures of a study: OUT/figures/NAME.png, each with NAME.csv of the
+plotted data beside it. `plots.py OUT` or plots.make_all(OUT).
+
+Each figure has a data function (data_NAME(study) -> (header, rows, extra))
+that report.py also uses, and a drawing function. A figure whose runs are not
+there (yet) is drawn with what exists, or skipped with a note."""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from results_io import Study, mean_std, write_csv  # noqa: E402
+
+nan = math.nan
+
+
+def _sig(st: Study, n: str) -> float:
+    return float(st.meta(n).get("sigma_star", nan))
+
+
+# ------------------------------------------------------------------ data
+def data_fig08(st: Study):
+    rows = []
+    for mat in ("cem", "coh"):
+        for n in st.names("samples", material=mat, kind="densify"):
+            if st.done(n):
+                rows.append([mat, _sig(st, n), st.value(n, "densify", "void_ratio"),
+                             st.value(n, "densify", "p_star"), int(bool(st.stage(n, "densify").get("timed_out")))])
+    return ["material", "sigma_star", "void_ratio", "p_star", "timed_out"], rows
+
+
+def coulomb_slope(st: Study) -> float:
+    """Cohesionless steady state q*/p* (mean over the cohesionless steady runs)."""
+    r = [st.value(n, "shear", "steady_ratio") for n in st.names("steady", material="coh") if st.done(n)]
+    return mean_std(r)[0]
+
+
+def data_fig10(st: Study):
+    rows = []
+    for mat in ("cem", "coh"):
+        for n in st.names("k0", material=mat):
+            if st.done(n):
+                rows.append([mat, _sig(st, n), st.value(n, "confine", "p_star"), st.value(n, "confine", "q_star"),
+                             st.value(n, "confine", "void_ratio"), st.value(n, "confine", "eps_p"),
+                             int(bool(st.stage(n, "confine").get("timed_out")))])
+    return ["material", "sigma_star", "p_star", "q_star", "void_ratio", "eps_p", "timed_out"], rows
+
+
+def k0_slope(rows, mat="coh") -> float:
+    """q*/p* of the K0 line through the origin (least squares) of one material."""
+    p = np.array([r[2] for r in rows if r[0] == mat])
+    q = np.array([r[3] for r in rows if r[0] == mat])
+    return float((p * q).sum() / (p * p).sum()) if p.size and (p * p).sum() > 0 else nan
+
+
+def _shear_curves(st: Study, names):
+    rows = []
+    for n in names:
+        s = st.series(n, "shear")
+        if not s:
+            continue
+        for i in range(len(s["gamma"])):
+            rows.append([n, _sig(st, n), s["gamma"][i], s["eps_q"][i], s["eps_p"][i], s["p_star"][i],
+                         s["q_star"][i], s["void_ratio"][i], s["y_wall"][i], s["band_void_ratio"][i],
+                         s["band_kappa"][i], s["kappa"][i], s["band_thickness_d"][i], s["inertia_number"][i]])
+    return ["run", "sigma_star", "gamma", "eps_q", "eps_p", "p_star", "q_star", "void_ratio", "y_wall",
+            "band_void_ratio", "band_kappa", "kappa", "band_thickness_d", "inertia_number"], rows
+
+
+def data_fig11(st: Study):
+    return _shear_curves(st, [n for n in st.names("yield") if st.done(n)])
+
+
+def yield_points(st: Study, names):
+    """Per test: sigma*, p*, q* at the end of confinement, the peak (yield) point and the plastic increment."""
+    rows = []
+    for n in names:
+        if not st.done(n):
+            continue
+        rows.append([n, _sig(st, n), float(st.meta(n).get("densify_sigma", nan)),
+                     st.value(n, "confine", "p_star"), st.value(n, "confine", "q_star"),
+                     st.value(n, "shear", "peak_p_star"), st.value(n, "shear", "peak_q_star"),
+                     st.value(n, "shear", "peak_eps_q"), st.value(n, "shear", "d_eps_p"),
+                     st.value(n, "shear", "d_eps_q"), st.value(n, "shear", "dilatancy_angle"),
+                     st.value(n, "confine", "void_ratio")])
+    return ["run", "sigma_star", "densify_sigma", "p_star_confined", "q_star_confined", "peak_p_star", "peak_q_star",
+            "peak_eps_q", "d_eps_p", "d_eps_q", "dilatancy_angle_deg", "void_ratio_confined"], rows
+
+
+def data_fig12(st: Study):
+    return yield_points(st, st.names("yield"))
+
+
+def data_fig13(st: Study):
+    names = [n for n in st.names("steady") if st.done(n)]
+    header, rows = _shear_curves(st, names)
+    # V/V0 = y_wall / y_wall at the shear start (the width is fixed).
+    y0 = {n: st.value(n, "confine", "y_wall") for n in names}
+    return header + ["material", "V_over_V0"], [r + [st.meta(r[0])["material"], r[8] / y0[r[0]]] for r in rows]
+
+
+def data_fig15(st: Study):
+    rows = []
+    for n in st.names("steady"):
+        pr = st.last_profile(n) if st.done(n) else {}
+        if not pr:
+            continue
+        for i in range(len(pr["layer"])):
+            rows.append([n, _sig(st, n), pr["gamma_end"], pr["y_over_ywall"][i], pr["x_over_xwall"][i],
+                         pr["void_ratio"][i], pr["kappa"][i]])
+    return ["run", "sigma_star", "gamma", "y_over_ywall", "x_over_xwall", "void_ratio", "kappa"], rows
+
+
+def data_fig16(st: Study):
+    rows = []
+    for n in st.names("steady"):
+        if st.done(n):
+            rows.append([n, st.meta(n)["material"], _sig(st, n), st.value(n, "shear", "band_thickness_d"),
+                         st.value(n, "shear", "inertia_number"), st.value(n, "shear", "band_void_ratio"),
+                         st.value(n, "shear", "steady_ratio"), st.value(n, "shear", "steady_p_star"),
+                         st.value(n, "shear", "steady_q_star"), st.value(n, "shear", "peak_q_star"),
+                         st.value(n, "shear", "void_ratio"), st.value(n, "confine", "void_ratio")])
+    return ["run", "material", "sigma_star", "band_thickness_d", "inertia_number", "band_void_ratio",
+            "steady_ratio", "steady_p_star", "steady_q_star", "peak_q_star", "void_ratio_end",
+            "void_ratio_confined"], rows
+
+
+def data_fig19(st: Study):
+    names = st.names("yield") + st.names("surface")
+    header, rows = yield_points(st, names)
+    e = {}
+    for r in rows:
+        d = r[2]
+        src = [n for n in st.names("samples", material="cem", kind="densify") if abs(_sig(st, n) - d) < 1e-12]
+        e[r[0]] = st.value(src[0], "densify", "void_ratio") if src and st.done(src[0]) else nan
+    return header + ["void_ratio_sample"], [r + [e[r[0]]] for r in rows]
+
+
+CONV_METRICS = ["peak_q_star", "steady_ratio", "void_ratio", "band_thickness_d"]
+
+
+def data_convergence(st: Study):
+    rows = []
+    for n in st.names("conv"):
+        if st.done(n):
+            m = st.meta(n)
+            rows.append([n, m["seed"], m["step_fraction"], m["tol"]] + [st.value(n, "shear", k) for k in CONV_METRICS]
+                        + [st.wall_s(n)])
+    return ["run", "seed", "step_fraction", "tol"] + CONV_METRICS + ["wall_s"], rows
+
+
+def convergence_table(rows):
+    """Per (step_fraction, tol): mean, std, count of each metric."""
+    settings = sorted({(r[2], r[3]) for r in rows}, key=lambda x: (-x[0], -x[1]))
+    table = []
+    for sf, tol in settings:
+        sel = [r for r in rows if r[2] == sf and r[3] == tol]
+        stats = [mean_std([r[4 + i] for r in sel]) for i in range(len(CONV_METRICS))]
+        table.append((sf, tol, stats, mean_std([r[-1] for r in sel])[0]))
+    return table
+
+
+# ------------------------------------------------------------------ drawing
+def _cmap(values):
+    values = sorted(set(values))
+    cm = plt.get_cmap("viridis")
+    return {v: cm(i / max(1, len(values) - 1)) for i, v in enumerate(values)}
+
+
+def _col(rows, header, key):
+    return [r[header.index(key)] for r in rows]
+
+
+def _by_run(rows):
+    out: dict = {}
+    for r in rows:
+        out.setdefault(r[0], []).append(r)
+    return out
+
+
+def _save(fig, path: Path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def fig08(st, figdir):
+    h, rows = data_fig08(st)
+    write_csv(figdir / "fig08_void_ratio.csv", h, rows)
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for mat, mk, lab in (("cem", "o-", "cemented"), ("coh", "s--", "cohesionless")):
+        r = sorted([x for x in rows if x[0] == mat], key=lambda x: x[1])
+        if r:
+            ax.plot([x[1] for x in r], [x[2] for x in r], mk, label=lab)
+    ax.set_xscale("log")
+    ax.set_xlabel("sigma* of densification")
+    ax.set_ylabel("void ratio e")
+    ax.set_title("Fig. 8: void ratio after densification")
+    ax.legend()
+    _save(fig, figdir / "fig08_void_ratio.png")
+
+
+def fig10(st, figdir):
+    h, rows = data_fig10(st)
+    write_csv(figdir / "fig10_k0.csv", h, rows)
+    fig, ax = plt.subplots(figsize=(5, 4))
+    cem = sorted([r for r in rows if r[0] == "cem"], key=lambda r: r[1])
+    coh = sorted([r for r in rows if r[0] == "coh"], key=lambda r: r[1])
+    if cem:
+        ax.plot([r[2] for r in cem], [r[3] for r in cem], "o-", label="cemented (from sigma* = 0.01 sample)")
+    if coh:
+        ax.plot([r[2] for r in coh], [r[3] for r in coh], "s", label="cohesionless")
+        k = k0_slope(rows, "coh")
+        pmax = max([r[2] for r in rows] + [0.1])
+        ax.plot([0, pmax], [0, k * pmax], "k--", lw=1, label=f"cohesionless K0 line q*/p* = {k:.3f}")
+    ax.axvline(0.2, color="grey", lw=0.5, ls=":")
+    ax.set_xlabel("p*")
+    ax.set_ylabel("q*")
+    ax.set_title("Fig. 10: K0 trajectory (end of confinement)")
+    ax.legend(fontsize=7)
+    _save(fig, figdir / "fig10_k0.png")
+
+
+def fig11(st, figdir):
+    h, rows = data_fig11(st)
+    write_csv(figdir / "fig11_yield_tests.csv", h, rows)
+    fig, axs = plt.subplots(1, 3, figsize=(12, 3.8))
+    runs = _by_run(rows)
+    colors = _cmap([r[0][1] for r in runs.values()])
+    for n, r in runs.items():
+        c = colors[r[0][1]]
+        eq = _col(r, h, "eps_q")
+        axs[0].plot(eq, _col(r, h, "q_star"), color=c, label=f"sigma* = {r[0][1]:g}")
+        axs[1].plot(eq, _col(r, h, "p_star"), color=c)
+        axs[2].plot(eq, _col(r, h, "eps_p"), color=c)
+    for ax, yl in zip(axs, ("q*", "p*", "eps_p")):
+        ax.set_xlabel("eps_q")
+        ax.set_ylabel(yl)
+    axs[0].legend(fontsize=7)
+    fig.suptitle("Fig. 11: yield tests (sample densified at sigma* = 0.01)")
+    _save(fig, figdir / "fig11_yield_tests.png")
+
+
+def fig12(st, figdir):
+    h, rows = data_fig12(st)
+    write_csv(figdir / "fig12_yield_surface.csv", h, rows)
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    for n in [r[0] for r in rows]:
+        s = st.series(n, "shear")
+        if s:
+            ax.plot(s["p_star"], s["q_star"], color="0.7", lw=0.7)
+    _, k0rows = data_fig10(st)
+    cem = sorted([r for r in k0rows if r[0] == "cem"], key=lambda r: r[1])
+    if cem:
+        ax.plot([r[2] for r in cem], [r[3] for r in cem], "k:", lw=1, label="K0 trajectory")
+    if rows:
+        p, q = np.array(_col(rows, h, "peak_p_star")), np.array(_col(rows, h, "peak_q_star"))
+        o = np.argsort(p)
+        ax.plot(p[o], q[o], "ro-", label="yield points (peak q*)")
+        dp, dq = np.array(_col(rows, h, "d_eps_p")), np.array(_col(rows, h, "d_eps_q"))
+        L = np.hypot(dp, dq)
+        scale = 0.15 * max(q.max() if q.size else 0.1, 0.05)
+        ok = L > 0
+        ax.quiver(p[ok], q[ok], (dp / L)[ok] * scale, (dq / L)[ok] * scale, angles="xy", scale_units="xy", scale=1,
+                  color="b", width=0.004, label="plastic strain increment (d eps_p, d eps_q)")
+    M = coulomb_slope(st)
+    if not math.isnan(M):
+        pmax = max([r[5] for r in rows] + [0.2])
+        ax.plot([0, pmax], [0, M * pmax], "g--", label=f"cohesionless steady state q*/p* = {M:.3f}")
+    ax.set_xlabel("p*")
+    ax.set_ylabel("q*")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_title("Fig. 12: stress paths, yield points, plastic strain vectors")
+    ax.legend(fontsize=7)
+    _save(fig, figdir / "fig12_yield_surface.png")
+
+
+def fig13_14(st, figdir):
+    h, rows = data_fig13(st)
+    write_csv(figdir / "fig13_steady_state.csv", h, rows)
+    write_csv(figdir / "fig14_stress_paths.csv", ["run", "sigma_star", "material", "p_star", "q_star"],
+              [[r[0], r[1], r[-2], r[5], r[6]] for r in rows])
+    runs = _by_run(rows)
+    colors = _cmap([r[0][1] for r in runs.values() if r[0][-2] == "cem"])
+    fig, axs = plt.subplots(1, 3, figsize=(12, 3.8))
+    for n, r in runs.items():
+        coh = r[0][-2] == "coh"
+        c = "k" if coh else colors[r[0][1]]
+        ls = "--" if coh else "-"
+        lab = f"{'cohesionless ' if coh else ''}sigma* = {r[0][1]:g}"
+        g = _col(r, h, "gamma")
+        axs[0].plot(g, _col(r, h, "q_star"), ls, color=c, lw=0.8, label=lab)
+        axs[1].plot(g, _col(r, h, "p_star"), ls, color=c, lw=0.8)
+        axs[2].plot(g, _col(r, h, "V_over_V0"), ls, color=c, lw=0.8)
+    for ax, yl in zip(axs, ("q*", "p*", "V/V0")):
+        ax.set_xlabel("gamma")
+        ax.set_ylabel(yl)
+    axs[0].legend(fontsize=7)
+    fig.suptitle("Fig. 13: steady-state tests")
+    _save(fig, figdir / "fig13_steady_state.png")
+
+    fig, ax = plt.subplots(figsize=(5, 4.5))
+    for n, r in runs.items():
+        coh = r[0][-2] == "coh"
+        ax.plot(_col(r, h, "p_star"), _col(r, h, "q_star"), "--" if coh else "-",
+                color="k" if coh else colors[r[0][1]], lw=0.7,
+                label=f"{'cohesionless ' if coh else ''}sigma* = {r[0][1]:g}")
+    M = coulomb_slope(st)
+    if not math.isnan(M):
+        pmax = max([r[5] for r in rows if not math.isnan(r[5])] + [0.1])
+        ax.plot([0, pmax], [0, M * pmax], "g:", lw=1.5, label=f"cohesionless steady state q*/p* = {M:.3f}")
+    ax.set_xlabel("p*")
+    ax.set_ylabel("q*")
+    ax.set_title("Fig. 14: stress paths of the steady-state tests")
+    ax.legend(fontsize=7)
+    _save(fig, figdir / "fig14_stress_paths.png")
+
+
+def fig15(st, figdir):
+    h, rows = data_fig15(st)
+    write_csv(figdir / "fig15_profiles.csv", h, rows)
+    fig, ax = plt.subplots(figsize=(5, 4.5))
+    runs = _by_run(rows)
+    colors = _cmap([r[0][1] for r in runs.values()])
+    for n, r in runs.items():
+        ax.plot(_col(r, h, "x_over_xwall"), _col(r, h, "y_over_ywall"), "o-", ms=2, color=colors[r[0][1]],
+                label=f"{n} (gamma = {r[0][2]:.2f})")
+    ax.plot([0, 1], [0, 1], "k:", lw=0.7, label="homogeneous shear")
+    ax.set_xlabel("x / x_wall")
+    ax.set_ylabel("y / y_wall")
+    ax.set_title("Fig. 15: displacement profiles at the end")
+    ax.legend(fontsize=6)
+    _save(fig, figdir / "fig15_profiles.png")
+
+
+def fig16(st, figdir, ref=None):
+    h, rows = data_fig16(st)
+    write_csv(figdir / "fig16_band_thickness.csv", h, rows)
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    cem = sorted([r for r in rows if r[1] == "cem"], key=lambda r: r[2])
+    coh = [r for r in rows if r[1] == "coh"]
+    axs[0].plot([r[2] for r in cem], [r[3] for r in cem], "o-", label="cemented")
+    if coh:
+        axs[0].plot([r[2] for r in coh], [r[3] for r in coh], "ks", label="cohesionless")
+    s = np.linspace(0, 0.3, 50)
+    axs[0].plot(s, np.minimum(10 + (16.7 - 10) / 0.02 * s, 60), "r:", label="paper: 10<d> at 0, linear, saturates")
+    hmax = [st.value(r[0], "shear", "y_wall") / (st.summary(r[0]) and 1) for r in cem]  # noqa: F841
+    axs[0].set_xlabel("sigma*")
+    axs[0].set_ylabel("H / <d>")
+    axs[0].set_title("Fig. 16: shear-band thickness")
+    axs[0].legend(fontsize=7)
+    axs[1].plot([r[2] for r in cem], [r[4] for r in cem], "o-", label="here")
+    axs[1].plot([0.02, 0.4], [6e-4, 1.6e-4], "r^", label="paper")
+    axs[1].set_xlabel("sigma*")
+    axs[1].set_ylabel("inertia number I")
+    axs[1].set_yscale("log")
+    axs[1].legend(fontsize=7)
+    _save(fig, figdir / "fig16_band_thickness.png")
+
+
+def fig17_18(st, figdir):
+    h, rows = data_fig13(st)
+    runs = _by_run(rows)
+    colors = _cmap([r[0][1] for r in runs.values() if r[0][-2] == "cem"])
+    cohval = [st.value(n, "shear", "band_void_ratio") for n in st.names("steady", material="coh") if st.done(n)]
+    write_csv(figdir / "fig17_band_void_ratio.csv", ["run", "sigma_star", "material", "gamma", "band_void_ratio"],
+              [[r[0], r[1], r[-2], r[2], r[9]] for r in rows])
+    write_csv(figdir / "fig18_kappa.csv", ["run", "sigma_star", "material", "gamma", "band_kappa", "kappa"],
+              [[r[0], r[1], r[-2], r[2], r[10], r[11]] for r in rows])
+    for name, col, yl, title in (("fig17_band_void_ratio", "band_void_ratio", "void ratio in the band",
+                                  "Fig. 17: void ratio in the shear band"),
+                                 ("fig18_kappa", "band_kappa", "kappa (cemented contacts) in the band",
+                                  "Fig. 18: proportion of cemented contacts in the band")):
+        fig, ax = plt.subplots(figsize=(5.5, 4))
+        for n, r in runs.items():
+            if r[0][-2] == "coh" and col == "band_kappa":
+                continue
+            coh = r[0][-2] == "coh"
+            ax.plot(_col(r, h, "gamma"), _col(r, h, col), "--" if coh else "-",
+                    color="k" if coh else colors[r[0][1]], lw=0.8,
+                    label=f"{'cohesionless ' if coh else ''}sigma* = {r[0][1]:g}")
+        if col == "band_void_ratio" and cohval:
+            ax.axhline(mean_std(cohval)[0], color="g", ls=":", label="cohesionless steady state (band)")
+        ax.set_xlabel("gamma")
+        ax.set_ylabel(yl)
+        ax.set_title(title)
+        ax.legend(fontsize=7)
+        _save(fig, figdir / f"{name}.png")
+
+
+def fig19(st, figdir):
+    h, rows = data_fig19(st)
+    write_csv(figdir / "fig19_compactness.csv", h, rows)
+    fig, ax = plt.subplots(figsize=(5.5, 4.5))
+    dens = sorted({r[2] for r in rows})
+    colors = _cmap(dens)
+    for d in dens:
+        r = sorted([x for x in rows if x[2] == d], key=lambda x: x[5])
+        e = r[0][-1]
+        ax.plot([x[5] for x in r], [x[6] for x in r], "o-", color=colors[d],
+                label=f"densified at sigma* = {d:g}, e = {e:.3f}")
+    M = coulomb_slope(st)
+    if not math.isnan(M) and rows:
+        pmax = max(x[5] for x in rows)
+        ax.plot([0, pmax], [0, M * pmax], "g--", lw=1, label=f"cohesionless steady state q*/p* = {M:.3f}")
+    ax.set_xlabel("p* at yield")
+    ax.set_ylabel("q* at yield")
+    ax.set_title("Fig. 19: yield surfaces vs compactness")
+    ax.legend(fontsize=7)
+    _save(fig, figdir / "fig19_compactness.png")
+
+
+def convergence(st, figdir):
+    h, rows = data_convergence(st)
+    write_csv(figdir / "convergence.csv", h, rows)
+    table = convergence_table(rows)
+    fig, axs = plt.subplots(1, len(CONV_METRICS), figsize=(14, 3.6))
+    labels = [f"sf={sf:g}\ntol={tol:g}" for sf, tol, _, _ in table]
+    x = np.arange(len(table))
+    for i, (ax, m) in enumerate(zip(axs, CONV_METRICS)):
+        for r in rows:
+            j = [k for k, t in enumerate(table) if (t[0], t[1]) == (r[2], r[3])][0]
+            ax.plot(j + 0.08 * (r[1] - 2), r[4 + i], ".", color="0.6")
+        ax.errorbar(x, [t[2][i][0] for t in table], yerr=[t[2][i][1] for t in table], fmt="o", color="C3",
+                    capsize=3)
+        ax.set_xticks(x)
+        ax.set_xticklabels(labels, fontsize=6)
+        ax.set_title(m, fontsize=9)
+    fig.suptitle("Convergence: shear at sigma* = 0.02 (400 disks), mean +- std over seeds (grey: each seed)")
+    _save(fig, figdir / "convergence.png")
+
+
+FIGURES = [fig08, fig10, fig11, fig12, fig13_14, fig15, fig16, fig17_18, fig19, convergence]
+
+
+def make_all(out) -> Path:
+    st = Study(Path(out))
+    figdir = Path(out) / "figures"
+    figdir.mkdir(parents=True, exist_ok=True)
+    for f in FIGURES:
+        try:
+            f(st, figdir)
+        except Exception as e:  # a figure whose data is missing must not stop the others
+            print(f"plots: {f.__name__}: not drawn ({type(e).__name__}: {e})", file=sys.stderr)
+            plt.close("all")
+    return figdir
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: plots.py OUT (a study's output folder, e.g. results/small)")
+    print(make_all(sys.argv[1]))

@@ -1,0 +1,425 @@
+#!/usr/bin/python3
+"""OUT/report.md: each figure of a study beside what the paper states
+(reference/paper_values.json), with plain verdicts and numbers, the
+convergence table and the wall time of every run. `report.py OUT` or
+report.write_report(OUT) (after plots.make_all(OUT))."""
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+sys.path.insert(0, str(HERE))
+sys.path.insert(0, str(ROOT / "reference"))
+
+import plots  # noqa: E402
+from load_reference import load  # noqa: E402
+from results_io import Study, mean_std  # noqa: E402
+
+nan = math.nan
+
+
+def f(x, p=3) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "n/a"
+    return f"{x:.{p}g}"
+
+
+class Ref:
+    def __init__(self):
+        self.d = load()
+
+    def value(self, id):
+        return self.d[id]["value"]
+
+    def quote(self, id) -> str:
+        e = self.d[id]
+        v = e["value"]
+        vs = "" if v is None else f" = {v}"
+        return f"{e['quantity']}{vs} ({e['source']})"
+
+
+def _fig(lines, name, title):
+    lines += ["", f"## {title}", "", f"![{name}](figures/{name}.png)  (data: `figures/{name}.csv`)", ""]
+
+
+def _verdict(lines, ok, text):
+    tag = {True: "**agrees**", False: "**does not agree**", None: "**not decidable here**"}[ok]
+    lines.append(f"- {tag}: {text}")
+
+
+def section_fig08(st, R, L):
+    _fig(L, "fig08_void_ratio", "Fig. 8: void ratio after densification")
+    h, rows = plots.data_fig08(st)
+    L.append(f"- paper: {R.quote('densification_e_vs_sigma_star')}; {R.quote('densification_cohesionless_reference_e')}"
+             f"; range of the Fig. 19 samples {R.value('compactness_void_ratio_range')}.")
+    cem = sorted([r for r in rows if r[0] == "cem"], key=lambda r: r[1])
+    coh = sorted([r for r in rows if r[0] == "coh"], key=lambda r: r[1])
+    L.append("- here: cemented " + ", ".join(f"e = {f(r[2])} at sigma* = {r[1]:g}" for r in cem) +
+             "; cohesionless " + ", ".join(f"e = {f(r[2])} at {r[1]:g}" for r in coh) + ".")
+    tout = [f"{r[0]} {r[1]:g}" for r in rows if r[4]]
+    if tout:
+        L.append(f"- densifications stopped by max_time before the equilibrium criterion: {', '.join(tout)} "
+                 "(their e is an upper bound).")
+    if len(cem) >= 2:
+        e = [r[2] for r in cem]
+        _verdict(L, all(b <= a + 1e-3 for a, b in zip(e, e[1:])),
+                 f"e of the cemented sample decreases with sigma* (from {f(e[0])} to {f(e[-1])}).")
+    if cem and coh:
+        cm = {r[1]: r[2] for r in coh}
+        pairs = [(r[2], cm[r[1]]) for r in cem if r[1] in cm]
+        _verdict(L, all(a > b for a, b in pairs),
+                 "the cohesionless material is denser than the cemented one at the same sigma* (paper: the dashed "
+                 "line lies below): " + ", ".join(f"{f(a)} vs {f(b)}" for a, b in pairs) + ".")
+    if cem:
+        lo, hi = R.value("compactness_void_ratio_range")
+        inside = [r for r in cem if lo - 0.05 <= r[2] <= hi + 0.05]
+        _verdict(L, len(inside) == len(cem),
+                 f"the cemented void ratios lie in the paper's range [{lo}, {hi}] (+-0.05): {len(inside)} of {len(cem)}.")
+
+
+def section_fig10(st, R, L):
+    _fig(L, "fig10_k0", "Fig. 10: K0 trajectory")
+    h, rows = plots.data_fig10(st)
+    L.append(f"- paper: {R.quote('k0_transition_p_star')}: the cemented K0 trajectory is curved below it and "
+             f"close to the cohesionless K0 line above it; sigma* over {R.value('k0_sigma_star_range')} "
+             f"({R.value('k0_n_sigma_star')} values); negative sigma* reaches equilibrium.")
+    cem = sorted([r for r in rows if r[0] == "cem"], key=lambda r: r[1])
+    kc = plots.k0_slope(rows, "coh")
+    L.append("- here (p*, q*) at the end of confinement: " +
+             ", ".join(f"sigma* {r[1]:g}: ({f(r[2])}, {f(r[3])}; e = {f(r[4])}{', timed out' if r[6] else ''})"
+                       for r in cem) + f"; cohesionless K0 slope "
+             f"q*/p* = {f(kc)} (fit through the origin of {len([r for r in rows if r[0] == 'coh'])} points).")
+    lost = [r for r in rows if r[4] > 5]
+    if lost:
+        L.append("- the top wall lost the sample (void ratio over 5 at the end: the wall moved away instead of "
+                 "loading it) at " + ", ".join(f"{r[0]} sigma* {r[1]:g} (e = {f(r[4])})" for r in lost) +
+                 ": at negative sigma* the wall pulls, and it holds only if the disks touching it are bonded to it "
+                 "and those bonds, and the sample, resist the pull.")
+    neg = [r for r in cem if r[1] < 0]
+    if neg:
+        ok = [r for r in neg if not r[6] and r[4] <= 5]
+        _verdict(L, len(ok) == len(neg), f"confinement at negative sigma* reached equilibrium in {len(ok)} of "
+                                         f"{len(neg)} tests (the others stopped by max_time or lost the wall).")
+    hi = [r for r in cem if r[2] > 0.2]
+    if hi and not math.isnan(kc):
+        ratios = [r[3] / r[2] for r in hi]
+        _verdict(L, all(abs(x - kc) < 0.5 * kc for x in ratios),
+                 f"above p* = 0.2 the cemented q*/p* ({', '.join(f(x) for x in ratios)}) is close to the "
+                 f"cohesionless K0 slope {f(kc)} (within 50 %).")
+    lo = [r for r in cem if r[2] <= 0.2]
+    if len(lo) >= 3:
+        p, q = np.array([r[2] for r in lo]), np.array([r[3] for r in lo])
+        c = np.polyfit(p, q, 2)
+        lin = np.polyfit(p, q, 1)
+        res2 = float(np.sum((np.polyval(c, p) - q) ** 2))
+        res1 = float(np.sum((np.polyval(lin, p) - q) ** 2))
+        _verdict(L, res2 < 0.5 * res1 if res1 > 0 else None,
+                 f"below p* = 0.2 the trajectory is curved: a parabola fits with {f(res2)} squared residual against "
+                 f"{f(res1)} for a line ({len(lo)} points).")
+
+
+def section_fig11_12(st, R, L):
+    _fig(L, "fig11_yield_tests", "Fig. 11: yield tests (q*, p*, eps_p against eps_q)")
+    _fig(L, "fig12_yield_surface", "Fig. 12: stress paths, yield points, plastic strain vectors")
+    h, rows = plots.data_fig12(st)
+    L.append(f"- paper: {R.quote('yield_p_star_nearly_constant')}; {R.quote('yield_q_star_rigid_peak')}; "
+             f"dilation at sigma* = -0.1 and 0, contraction at 0.1 and 0.2; {R.quote('yield_dilatant_p_star_limit')}"
+             f"; yield surface concave down; deviation from normality up to "
+             f"{R.value('yield_normality_deviation_max')} deg.")
+    if not rows:
+        L.append("- here: no yield test finished.")
+        return
+    L.append("")
+    L.append("| sigma* | p* confined | q* confined | p* at yield | q* at yield | eps_q at yield | d eps_p | d eps_q | psi (deg) |")
+    L.append("|---|---|---|---|---|---|---|---|---|")
+    for r in sorted(rows, key=lambda r: r[1]):
+        L.append(f"| {r[1]:g} | {f(r[3])} | {f(r[4])} | {f(r[5])} | {f(r[6])} | {f(r[7])} | {f(r[8])} | {f(r[9])} | "
+                 f"{f(r[10])} |")
+    # p* nearly constant during shear
+    spreads = []
+    for r in rows:
+        s = st.series(r[0], "shear")
+        if s and len(s["p_star"]):
+            p = s["p_star"]
+            spreads.append((r[1], float(np.nanmax(p) - np.nanmin(p)), float(np.nanmean(np.abs(p)))))
+    if spreads:
+        L.append("- p* range during the shear (max - min): " + ", ".join(f"sigma* {a:g}: {f(b)}" for a, b, _ in spreads)
+                 + ".")
+    dil = {r[1]: r[8] for r in rows}   # d eps_p < 0: dilation (compression positive)
+    low = [s for s in (-0.1, 0.0) if s in dil]
+    high = [s for s in (0.1, 0.2) if s in dil]
+    if low:
+        _verdict(L, all(dil[s] < 0 for s in low),
+                 "dilation at yield at sigma* = " + ", ".join(f"{s:g} (d eps_p = {f(dil[s])})" for s in low) + ".")
+    if high:
+        _verdict(L, all(dil[s] > 0 for s in high),
+                 "contraction at yield at sigma* = " + ", ".join(f"{s:g} (d eps_p = {f(dil[s])})" for s in high) + ".")
+    pts = sorted([(r[5], r[6]) for r in rows if not math.isnan(r[5])])
+    if len(pts) >= 3:
+        p, q = np.array(pts).T
+        c = np.polyfit(p, q, 2)
+        _verdict(L, c[0] < 0, f"yield surface concave down: quadratic fit q* = {f(c[0])} p*^2 + {f(c[1])} p* + "
+                              f"{f(c[2])} (negative curvature = concave down).")
+    M = plots.coulomb_slope(st)
+    L.append(f"- cohesionless steady-state Coulomb line drawn: q*/p* = {f(M)} (from the cohesionless steady run(s)).")
+
+
+def section_fig13_18(st, R, L):
+    _fig(L, "fig13_steady_state", "Fig. 13: steady-state tests (q*, p*, V/V0 against gamma)")
+    h16, rows16 = plots.data_fig16(st)
+    cem = sorted([r for r in rows16 if r[1] == "cem"], key=lambda r: r[2])
+    coh = [r for r in rows16 if r[1] == "coh"]
+    L.append(f"- paper: {R.quote('steady_peak_then_residual_undamaged')}; damaged by confinement above "
+             f"sigma* in {R.value('steady_confinement_damage_threshold')} (no peak); contraction towards the steady "
+             "state; larger steady volume at lower sigma*.")
+    if cem:
+        L.append("")
+        L.append("| sigma* | peak q* | steady q* | steady p* | steady q*/p* | e confined | e end | band H/<d> | band e | I |")
+        L.append("|---|---|---|---|---|---|---|---|---|---|")
+        for r in cem + coh:
+            L.append(f"| {r[2]:g}{' (cohesionless)' if r[1] == 'coh' else ''} | {f(r[9])} | {f(r[8])} | {f(r[7])} | "
+                     f"{f(r[6])} | {f(r[11])} | {f(r[10])} | {f(r[3])} | {f(r[5])} | {f(r[4])} |")
+        peaks = [(r[2], r[9] / r[8] if r[8] else nan) for r in cem]
+        L.append("- peak / steady q*: " + ", ".join(f"sigma* {a:g}: {f(b)}" for a, b in peaks) + ".")
+        low = [b for a, b in peaks if a <= 0.15]
+        _verdict(L, all(b > 1.1 for b in low) if low else None,
+                 "a peak above the residual strength (ratio > 1.1) at sigma* <= 0.15.")
+        vol = [(r[2], r[10]) for r in cem]
+        _verdict(L, all(b[1] <= a[1] + 1e-3 for a, b in zip(vol, vol[1:])),
+                 "steady void ratio (volume) larger at lower sigma*: " + ", ".join(f"{f(b)} at {a:g}" for a, b in vol)
+                 + ".")
+        gm = st.manifest["params"]["steady_gamma_max"]
+        L.append(f"- shear here up to gamma = {gm} (paper: {R.value('shear_gamma_max')}); the steady-state "
+                 "figures are the mean over gamma >= 0.6 gamma_max.")
+
+    _fig(L, "fig14_stress_paths", "Fig. 14: stress paths of the steady-state tests")
+    M = plots.coulomb_slope(st)
+    L.append(f"- paper: {R.quote('steady_approaches_cohesionless_envelope')}.")
+    if cem and not math.isnan(M):
+        _verdict(L, all(abs(r[6] - M) < 0.25 * M for r in cem),
+                 f"the steady q*/p* ({', '.join(f(r[6]) for r in cem)}) is within 25 % of the cohesionless "
+                 f"{f(M)}.")
+
+    _fig(L, "fig15_profiles", "Fig. 15: displacement profiles")
+    L.append(f"- paper: {R.quote('band_localized_low_sigma')}; {R.quote('band_homogeneous_high_sigma')}.")
+    _fig(L, "fig16_band_thickness", "Fig. 16: band thickness H/<d> and inertia number")
+    L.append(f"- paper: H/<d> ~ {R.value('band_thickness_min')} as sigma* -> 0, growing linearly with sigma* up to "
+             f"the sample thickness ({R.value('band_thickness_max')} <d>); I = {R.value('inertia_number_at_0p02')} "
+             f"at sigma* = 0.02 and {R.value('inertia_number_at_0p4')} at 0.4 (H/<d> = 0.01/I: "
+             f"{R.value('band_thickness_at_0p02_from_inertia')}).")
+    if cem:
+        H = {r[2]: r[3] for r in cem}
+        I = {r[2]: r[4] for r in cem}
+        hs = []
+        for r in cem:
+            y = st.value(r[0], "shear", "y_wall")
+            hs.append(y / st.value(r[0], "shear", "layer_height") if y == y else nan)
+        L.append("- here: " + ", ".join(f"H = {f(H[s])} <d> (sample {f(t)} <d>), I = {f(I[s])} at sigma* = {s:g}"
+                                        for s, t in zip(H, hs)) + ".")
+        s0 = min(H)
+        _verdict(L, abs(H[s0] - R.value("band_thickness_min")) <= 5,
+                 f"paper: band ~{R.value('band_thickness_min')} <d> at sigma* -> 0; here: {f(H[s0])} <d> at "
+                 f"sigma* = {s0:g} (within 5 <d>?).")
+        ss = sorted(H)
+        _verdict(L, all(H[b] >= H[a] - 1 for a, b in zip(ss, ss[1:])), "H grows with sigma*.")
+        if 0.02 in I:
+            ref = R.d["inertia_number_at_0p02"]
+            _verdict(L, ref["min"] <= I[0.02] <= ref["max"],
+                     f"I at sigma* = 0.02: paper {ref['value']} (range {ref['min']}-{ref['max']}), here {f(I[0.02])}.")
+        L.append("- at this scale the sample is only about " + f(np.nanmax(hs) if hs else nan) +
+                 " <d> high (paper: 60 <d>): the band saturates much earlier, so the linear growth can only be "
+                 "seen over a short range.")
+
+    _fig(L, "fig17_band_void_ratio", "Fig. 17: void ratio in the band")
+    L.append(f"- paper: {R.quote('band_void_ratio_steady_common')}.")
+    if cem:
+        be = [r[5] for r in cem]
+        ce = mean_std([r[5] for r in coh])[0]
+        spread = max(be) - min(be)
+        L.append(f"- here: band e at the steady state {', '.join(f(x) for x in be)} (spread {f(spread)}); "
+                 f"cohesionless {f(ce)}.")
+        _verdict(L, spread < 0.05, "the same band void ratio for all sigma* (spread < 0.05).")
+        if not math.isnan(ce):
+            _verdict(L, all(abs(x - ce) < 0.05 for x in be), "equal to the cohesionless steady-state value (within 0.05).")
+
+    _fig(L, "fig18_kappa", "Fig. 18: proportion of cemented contacts in the band")
+    L.append(f"- paper: {R.quote('steady_kappa_vanishes')}; {R.quote('steady_kappa_decay_faster_high_sigma')}.")
+    if cem:
+        ends = []
+        for r in cem:
+            s = st.series(r[0], "shear")
+            if s and len(s["band_kappa"]):
+                k = s["band_kappa"]
+                k0 = k[np.isfinite(k)][0] if np.isfinite(k).any() else nan
+                ends.append((r[2], k0, st.value(r[0], "shear", "band_kappa")))
+        L.append("- here kappa in the band (first row -> end): " +
+                 ", ".join(f"sigma* {a:g}: {f(b)} -> {f(c)}" for a, b, c in ends) + ".")
+        _verdict(L, all(c < 0.1 for _, _, c in ends), "kappa in the band below 0.1 at the end.")
+
+
+def section_fig19(st, R, L):
+    _fig(L, "fig19_compactness", "Fig. 19: yield surfaces of samples of different compactness")
+    L.append(f"- paper: {R.quote('compactness_void_ratios')}; {R.quote('compactness_yield_grows_as_e_decreases')}; "
+             f"{R.quote('compactness_dense_straight_shifted')}.")
+    h, rows = plots.data_fig19(st)
+    by = {}
+    for r in rows:
+        by.setdefault(r[2], []).append(r)
+    for d in sorted(by):
+        rr = sorted(by[d], key=lambda r: r[1])
+        L.append(f"- densified at sigma* = {d:g} (e = {f(rr[0][-1])}): yield (p*, q*) = " +
+                 ", ".join(f"({f(r[5])}, {f(r[6])}) at sigma* {r[1]:g}" for r in rr) + ".")
+    common = None
+    for d in by:
+        s = {r[1] for r in by[d]}
+        common = s if common is None else common & s
+    if common and len(by) >= 2:
+        s0 = sorted(common)[0]
+        q = [(d, [r[6] for r in by[d] if r[1] == s0][0], by[d][0][-1]) for d in sorted(by)]
+        q.sort(key=lambda x: -x[2])  # by decreasing e
+        _verdict(L, all(b[1] >= a[1] for a, b in zip(q, q[1:])),
+                 f"the yield stress at sigma* = {s0:g} grows as e decreases: " +
+                 ", ".join(f"q* = {f(b)} at e = {f(c)}" for _, b, c in q) + ".")
+
+
+def section_convergence(st, R, L):
+    _fig(L, "convergence", "Convergence study (not in the paper)")
+    C = st.manifest["params"]["conv"]
+    L.append(f"- {C['n']} disks, confine + shear at sigma* = {C['sigma']} to gamma = {C['gamma_max']}; shear "
+             f"step_fraction (dt = step_fraction <d> / v_wall) in {C['step_fraction']}, solver tol in {C['tol']} "
+             f"(tol_max = 100 tol, max_iter 1000); seeds {C['seeds']} (each its own aggregated + densified sample). "
+             "The paper states neither dt nor the tolerance.")
+    h, rows = plots.data_convergence(st)
+    table = plots.convergence_table(rows)
+    if not table:
+        L.append("- no convergence run finished.")
+        return
+    L.append("")
+    L.append("| step_fraction | tol | " + " | ".join(f"{m} (mean +- std)" for m in plots.CONV_METRICS) +
+             " | seeds | mean wall s |")
+    L.append("|---|---|" + "---|" * len(plots.CONV_METRICS) + "---|---|")
+    for sf, tol, stats, wall in table:
+        L.append(f"| {sf:g} | {tol:g} | " + " | ".join(f"{f(m)} +- {f(s, 2)}" for m, s, _ in stats) +
+                 f" | {stats[0][2]} | {f(wall)} |")
+    # Paired differences against the finest setting, per seed, compared with the seed scatter.
+    finest = min(table, key=lambda t: (t[0], t[1]))
+    L.append("")
+    L.append(f"Differences of each setting from the finest one (step_fraction {finest[0]:g}, tol {finest[1]:g}), "
+             "paired by seed (mean over seeds), against the seed scatter (std over seeds at the finest setting):")
+    L.append("")
+    fine_rows = {r[1]: r for r in rows if (r[2], r[3]) == (finest[0], finest[1])}
+    beyond = []
+    for sf, tol, stats, _ in table:
+        if (sf, tol) == (finest[0], finest[1]):
+            continue
+        parts = []
+        for i, m in enumerate(plots.CONV_METRICS):
+            diffs = [r[4 + i] - fine_rows[r[1]][4 + i] for r in rows if (r[2], r[3]) == (sf, tol) and r[1] in fine_rows]
+            d = mean_std(diffs)[0]
+            scatter = finest[2][i][1]
+            flag = "" if (math.isnan(d) or math.isnan(scatter) or abs(d) <= scatter) else " (beyond the scatter)"
+            if flag:
+                beyond.append((sf, tol, m))
+            parts.append(f"{m} {f(d)} vs {f(scatter)}{flag}")
+        L.append(f"- step_fraction {sf:g}, tol {tol:g}: " + "; ".join(parts))
+    L.append("")
+    if beyond:
+        L.append("**Conclusion:** the settings " + ", ".join(f"(sf {a:g}, tol {b:g}: {m})" for a, b, m in beyond) +
+                 " move the results by more than the seed scatter; the others do not.")
+    else:
+        L.append("**Conclusion:** halving dt or tightening tol does not move peak q*, steady q*/p*, final e or H by "
+                 "more than the seed-to-seed scatter at this size: the coarser settings are adequate for these "
+                 "measures.")
+
+
+def section_timings(st, L):
+    L += ["", "## Wall time", ""]
+    t = st.timings
+    inv = t.get("_invocations", [])
+    if inv:
+        ran = [i for i in inv if i.get("runs_done")]
+        L.append("- study invocations that ran something: " + "; ".join(
+            f"{i['started']}: {f(i['wall_s'], 4)} s, {i['runs_done']} runs, --jobs {i['jobs']}" for i in ran) +
+                 f" (total {f(sum(i['wall_s'] for i in ran), 4)} s).")
+    elif "_last_invocation_wall_s" in t:
+        L.append(f"- last invocation: {t['_last_invocation_wall_s']} s.")
+    by_type = {}
+    for n, r in st.runs.items():
+        w = st.wall_s(n)
+        if not math.isnan(w):
+            c = t.get(n, {}).get("cpu_s", nan)
+            key = r["study"] + ("/" + r["meta"].get("kind", "") if r["study"] == "samples" else "")
+            by_type.setdefault(key, []).append((w, c))
+    L.append("")
+    L.append("Wall time depends on the machine's load (it was shared with other work); the CPU time of each "
+             "`cemcd` process does not (n/a: measured before CPU times were recorded).")
+    L.append("")
+    L.append("| run type | runs | wall total s | wall mean s | wall max s | CPU total s |")
+    L.append("|---|---|---|---|---|---|")
+    for k, v in sorted(by_type.items()):
+        w = [a for a, _ in v]
+        c = [b for _, b in v if not math.isnan(b)]
+        L.append(f"| {k} | {len(v)} | {f(sum(w), 4)} | {f(sum(w) / len(w))} | {f(max(w))} | "
+                 f"{f(sum(c), 4) if c else 'n/a'}{'' if len(c) == len(v) else f' ({len(c)} runs)'} |")
+    allw = [a for v in by_type.values() for a, _ in v]
+    allc = [b for v in by_type.values() for _, b in v if not math.isnan(b)]
+    L.append(f"| all | {len(allw)} | {f(sum(allw), 4)} | | | {f(sum(allc), 4)} ({len(allc)} runs) |")
+    L.append("")
+    L.append("Per run (wall s): " + ", ".join(f"{n} {f(st.wall_s(n))}" for n in st.runs
+                                             if not math.isnan(st.wall_s(n))))
+    missing = [n for n in st.runs if not st.done(n)]
+    if missing:
+        L.append("")
+        L.append(f"**Not finished ({len(missing)}):** {', '.join(missing)}")
+
+
+def write_report(out) -> Path:
+    st = Study(Path(out))
+    R = Ref()
+    P = st.manifest["params"]
+    L = [f"# cemcd studies: {st.manifest['scale']} scale", "",
+         "Generated by `scripts/studies/run_studies.py` (figures: `plots.py`, this page: `report.py`). "
+         "Each figure is set beside what the paper states (`reference/paper_values.json`); the verdicts are "
+         "computed from the numbers shown, with the criterion stated.", "",
+         "## Set-up and scale-downs", "",
+         f"- {P['n']} disks (paper: {R.value('construction_n_disks')}); diameters uniform in [0.4, 1.6] <d>; "
+         "one aggregation (seed 1) per material, densified at sigma* in " + f"{P['densify_sigma']}.",
+         "- cohesionless reference: h = sigma_a = mu_r = 0 in [construction], [initial], [residual]; "
+         "stress_scale 3 kPa as for the cemented material.",
+         "- construction stages: [solver] tol 1e-3, tol_max 1e-1, max_iter 300; tests: tol 1e-4, tol_max 1e-2, "
+         "max_iter 1000; densify: {P.get('densify')} (else the defaults); confine: the equilibrium criterion "
+         f"or about {P.get('confine_max_steps')} steps (max_time = that many dt), and before a shear also "
+         f"{P.get('test_confine')}. A stage stopped by max_time is flagged `timed_out` in its summary.json.",
+         f"- K0 sigma*: {P['k0_sigma']} (cohesionless: {P['k0_coh_sigma']}); yield tests: {P['yield_sigma']} to "
+         f"gamma {P['yield_gamma_max']}; steady tests: {P['steady_sigma']} to gamma {P['steady_gamma_max']} "
+         f"(paper {R.value('shear_gamma_max')}), cohesionless steady at {P['steady_coh_sigma']}; Fig. 19 surfaces: "
+         f"{st.manifest['surface']}.",
+         f"- shear time step: step_fraction {P['shear_step_fraction'] or 'default 0.001'} "
+         "(dt = step_fraction <d> / v_wall); see the convergence study for its effect.",
+         "- the tests start from the sample densified at sigma* = 0.01 (`[sample] from`), as in the paper."]
+    missing = [n for n in st.runs if not st.done(n)]
+    if missing:
+        L += ["", f"**Status: incomplete: {len(st.runs) - len(missing)} of {len(st.runs)} runs finished.** The "
+                  "sections below use what exists; a figure or verdict without its runs says so or is missing. "
+                  "Continue the study with the same command (`bash scripts/run_main.sh`): finished runs are "
+                  "skipped, interrupted ones continue from their checkpoint."]
+    for sec in (section_fig08, section_fig10, section_fig11_12, section_fig13_18, section_fig19, section_convergence):
+        try:
+            sec(st, R, L)
+        except Exception as e:  # a section whose data is missing must not stop the report
+            L.append(f"- (section not written: {type(e).__name__}: {e})")
+    section_timings(st, L)
+    path = Path(out) / "report.md"
+    path.write_text("\n".join(L) + "\n")
+    return path
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit("usage: report.py OUT (a study's output folder, after plots.py OUT)")
+    print(write_report(sys.argv[1]))

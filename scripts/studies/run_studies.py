@@ -1,0 +1,199 @@
+#!/usr/bin/python3
+"""Runs the studies of the paper (Figs. 8-19) and the convergence study.
+
+    run_studies.py --scale small|paper [--jobs 2] [--out results/SCALE] [--only NAME ...]
+                   [--cemcd build/standalone/cemcd] [--no-run] [--no-report]
+
+Writes the cases under OUT/cases/, runs `cemcd run` for each into OUT/runs/NAME
+(in dependency order, up to --jobs at once), logs each run to OUT/logs/NAME.log,
+then makes the figures (plots.py) and OUT/report.md (report.py).
+
+Resumable: a run whose summary.json exists is skipped; one with a checkpoint
+but no summary is continued with --resume; so re-running the same command after
+an interruption continues the study. The wall time of every run is kept in
+OUT/timings.json (a skipped run keeps the time it was measured with).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+sys.path.insert(0, str(HERE))
+
+import studies  # noqa: E402
+
+
+def log(msg: str) -> None:
+    print(f"[{time.strftime('%H:%M:%S')}] {msg}", flush=True)
+
+
+class Runner:
+    def __init__(self, cemcd: Path, out: Path, jobs: int):
+        self.cemcd, self.out, self.jobs = cemcd, out, jobs
+        self.timings_path = out / "timings.json"
+        self.timings = json.loads(self.timings_path.read_text()) if self.timings_path.exists() else {}
+        self.partial = self.timings.setdefault("_partial", {})  # time of interrupted runs, added when they end
+        (out / "logs").mkdir(parents=True, exist_ok=True)
+        (out / "runs").mkdir(parents=True, exist_ok=True)
+
+    def done(self, name: str) -> bool:
+        return (self.out / "runs" / name / "summary.json").exists()
+
+    def start(self, name: str, resume: bool) -> subprocess.Popen:
+        args = [str(self.cemcd), "run", str(self.out / "cases" / f"{name}.toml"), "--out",
+                str(self.out / "runs" / name)]
+        if resume:
+            args.append("--resume")
+        logf = open(self.out / "logs" / f"{name}.log", "a")
+        logf.write(f"\n=== {time.strftime('%Y-%m-%d %H:%M:%S')} {' '.join(args)}\n")
+        logf.flush()
+        p = subprocess.Popen(args, stdout=logf, stderr=subprocess.STDOUT, cwd=str(ROOT))
+        p.logf = logf  # type: ignore[attr-defined]
+        return p
+
+    def save_timings(self) -> None:
+        self.timings_path.write_text(json.dumps(self.timings, indent=1, sort_keys=True) + "\n")
+
+    def run_all(self, runs: list[studies.Run]) -> bool:
+        self.running: dict = {}
+        try:
+            return self._run_all(runs)
+        except KeyboardInterrupt:
+            # Stopped (Ctrl-C, SIGTERM): stop the runs, keep their time so far; they continue with --resume.
+            for name, (p, t0, _) in self.running.items():
+                p.terminate()
+                _, _, ru = os.wait4(p.pid, 0)
+                prev = self.partial.get(name, {"wall_s": 0.0, "cpu_s": 0.0})
+                self.partial[name] = {"wall_s": round(prev["wall_s"] + time.time() - t0, 2),
+                                      "cpu_s": round(prev["cpu_s"] + ru.ru_utime + ru.ru_stime, 2)}
+                p.returncode = -15
+            self.save_timings()
+            log("study: interrupted; run the same command again to continue")
+            raise
+
+    def _run_all(self, runs: list[studies.Run]) -> bool:
+        names = {r.name for r in runs}
+        pending = [r for r in runs]
+        running: dict[str, tuple[subprocess.Popen, float, bool]] = self.running
+        failed: set[str] = set()
+        t_study = time.time()
+        n_total, n_done = len(runs), 0
+        for r in runs:
+            if self.done(r.name):
+                n_done += 1
+        pending = [r for r in runs if not self.done(r.name)]
+        n_skipped = n_done
+        if n_done:
+            log(f"{n_done} of {n_total} runs already done (summary.json present): skipped")
+        while pending or running:
+            # start what can start
+            for r in list(pending):
+                if len(running) >= self.jobs:
+                    break
+                if any(d in failed for d in r.deps):
+                    log(f"skip  {r.name}: it starts from a failed run ({', '.join(d for d in r.deps if d in failed)})")
+                    failed.add(r.name)
+                    pending.remove(r)
+                    continue
+                if any(d in names and not self.done(d) for d in r.deps) or any(
+                        d not in names and not self.done(d) for d in r.deps):
+                    if any(d not in names and not self.done(d) for d in r.deps):
+                        log(f"skip  {r.name}: needs {r.deps} (not selected, not done)")
+                        failed.add(r.name)
+                        pending.remove(r)
+                    continue
+                resume = (self.out / "runs" / r.name / "checkpoint.bin").exists()
+                p = self.start(r.name, resume)
+                running[r.name] = (p, time.time(), resume)
+                pending.remove(r)
+                log(f"start {r.name}{' (--resume)' if resume else ''}  [{len(running)} running, "
+                    f"{len(pending)} waiting]")
+            time.sleep(0.5)
+            for name, (p, t0, resume) in list(running.items()):
+                pid, status, ru = os.wait4(p.pid, os.WNOHANG)  # the child's own CPU time too
+                if pid == 0:
+                    continue
+                rc = os.waitstatus_to_exitcode(status)
+                p.returncode = rc
+                cpu = ru.ru_utime + ru.ru_stime
+                p.logf.close()  # type: ignore[attr-defined]
+                wall = time.time() - t0
+                del running[name]
+                if rc == 2 and resume:
+                    # The checkpoint belongs to another version of the case: start it afresh.
+                    log(f"note  {name}: --resume refused (see logs/{name}.log); starting it afresh")
+                    p = self.start(name, False)
+                    running[name] = (p, time.time(), False)
+                    continue
+                if rc == 0 and self.done(name):
+                    prev = self.partial.pop(name, {"wall_s": 0.0, "cpu_s": 0.0}) if resume else {"wall_s": 0.0,
+                                                                                                 "cpu_s": 0.0}
+                    self.timings[name] = {"wall_s": round(prev["wall_s"] + wall, 2),
+                                          "cpu_s": round(prev["cpu_s"] + cpu, 2), "resumed": resume}
+                    self.save_timings()
+                    n_done += 1
+                    log(f"end   {name}: ok in {wall:.1f} s wall, {cpu:.1f} s CPU  ({n_done}/{n_total} done)")
+                elif rc == 0:  # stopped early (--stop-after-steps): keep the time so far
+                    self.partial[name] = {"wall_s": wall, "cpu_s": cpu}
+                    failed.add(name)
+                else:
+                    failed.add(name)
+                    log(f"FAIL  {name}: exit {rc} after {wall:.1f} s (see {self.out / 'logs' / (name + '.log')})")
+        total = time.time() - t_study
+        inv = self.timings.setdefault("_invocations", [])
+        inv.append({"started": time.strftime("%Y-%m-%d %H:%M:%S", time.localtime(t_study)),
+                    "wall_s": round(total, 1), "runs_done": n_done - n_skipped, "jobs": self.jobs,
+                    "failed": sorted(failed)})
+        self.save_timings()
+        log(f"study: {n_done}/{n_total} runs done, {len(failed)} failed; this invocation took {total:.1f} s")
+        return not failed
+
+
+def _sigterm(signum, frame):
+    raise KeyboardInterrupt
+
+
+def main(argv=None) -> int:
+    signal.signal(signal.SIGTERM, _sigterm)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--scale", choices=sorted(studies.SCALES), required=True)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--out", type=Path, default=None, help="default: results/SCALE")
+    ap.add_argument("--only", nargs="+", default=None,
+                    help=f"studies ({', '.join(studies.STUDY_OF_ONLY)}) or run names; their sources are run too")
+    ap.add_argument("--cemcd", type=Path, default=ROOT / "build" / "standalone" / "cemcd")
+    ap.add_argument("--no-run", action="store_true", help="only write the cases (and plots/report of what exists)")
+    ap.add_argument("--no-report", action="store_true", help="skip the plots and the report")
+    a = ap.parse_args(argv)
+    out = (a.out or ROOT / "results" / a.scale).resolve()
+    runs = studies.select(studies.build_runs(a.scale), a.only)
+    out.mkdir(parents=True, exist_ok=True)
+    studies.write_cases(studies.build_runs(a.scale), out, a.scale)  # all cases and the full manifest
+    log(f"study '{a.scale}': {len(runs)} runs, cases in {out / 'cases'}, --jobs {a.jobs}")
+    ok = True
+    if not a.no_run:
+        if not a.cemcd.exists():
+            print(f"run_studies: no cemcd binary at {a.cemcd} (build first: scripts/setup.sh)", file=sys.stderr)
+            return 1
+        t0 = time.time()
+        ok = Runner(a.cemcd, out, a.jobs).run_all(runs)
+        log(f"runs finished in {time.time() - t0:.1f} s")
+    if not a.no_report:
+        import plots
+        import report
+        plots.make_all(out)
+        report.write_report(out)
+        log(f"report: {out / 'report.md'}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,267 @@
+"""The numerical studies of the paper (Figs. 8-19) and a convergence study, as
+a set of `cemcd run` cases: what each run is, its case file, and which runs it
+starts from (`[sample] from`). No running here (run_studies.py), no plotting
+(plots.py).
+
+Every run has a name (its folder OUT/runs/NAME and its case OUT/cases/NAME.toml)
+and metadata (study, material, sigma*, ...) written to OUT/study.json, which
+plots.py and report.py read.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field, asdict
+from pathlib import Path
+
+STRESS_SCALE, DENSITY, D_MEAN = 3000.0, 2600.0, 0.01  # the defaults of cemcd (Pa, kg/m^3, m)
+
+# [solver] of the construction stages (aggregate, densify) and of the tests
+# (confine, shear).
+CONSTRUCTION_SOLVER = {"tol": 1e-3, "tol_max": 1e-1, "max_iter": 300}
+TEST_SOLVER = {"tol": 1e-4, "tol_max": 1e-2, "max_iter": 1000}
+
+# The cohesionless reference material: no cement (h = sigma_a = 0), no rolling
+# friction, in all three law tables; stress_scale stays at its default 3 kPa.
+COHESIONLESS_LAWS = {t: {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0} for t in ("construction", "initial", "residual")}
+
+SCALES = {
+    # Fits in ~30 min on 2 shared cores (measured: see the report).
+    "small": {
+        "n": 1024,
+        # Densification: equilibrium when the rms speed < 1e-2 v_ref (default 1e-3), at most 100 s:
+        # the default criterion is not met within 200 s at sigma* = 0.01 and dominated the cost.
+        "densify": {"speed_tol": 1e-2, "max_time": 100.0},
+        "confine_max_steps": 3000,  # confinement at most ~3000 steps (tension tests do not come to rest)
+        # The confinement before a shear: equilibrium at rms speed < 1e-2 v_ref (K0 runs: the default 1e-3).
+        "test_confine": {"speed_tol": 1e-2},
+        "densify_sigma": [0.01, 0.03, 0.1, 0.3, 1.0],
+        "k0_sigma": [-0.12, -0.08, -0.04, 0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4],
+        "k0_coh_sigma": [0.02, 0.1, 0.2, 0.4],
+        "yield_sigma": [-0.1, 0.0, 0.02, 0.05, 0.1, 0.2],
+        "yield_gamma_max": 0.06,
+        "steady_sigma": [0.02, 0.08, 0.15, 0.3],
+        "steady_gamma_max": 1.0,
+        "steady_coh_sigma": [0.1],
+        "surface": {0.1: [0.0, 0.1, 0.3], 1.0: [0.0, 0.3, 1.0]},
+        "shear_step_fraction": 0.002,  # dt = 0.002 <d> / v_wall (default rule: 0.001)
+        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "step_fraction": [0.002, 0.001, 0.0005],
+                 "tol": [1e-4, 1e-5], "seeds": [1, 2, 3]},
+    },
+    # The paper's: 10000 disks (hours; resumable).
+    "paper": {
+        "n": 10000,
+        "densify": {"max_time": 1000.0},
+        "confine_max_steps": 30000,
+        "test_confine": {},
+        "densify_sigma": [0.01, 0.03, 0.1, 0.3, 1.0],
+        "k0_sigma": [-0.12, -0.08, -0.04, 0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4],
+        "k0_coh_sigma": [0.02, 0.05, 0.1, 0.2, 0.3, 0.4],
+        "yield_sigma": [-0.1, 0.0, 0.02, 0.05, 0.1, 0.2],
+        "yield_gamma_max": 0.1,
+        "steady_sigma": [0.02, 0.08, 0.15, 0.3],
+        "steady_gamma_max": 2.5,
+        "steady_coh_sigma": [0.02, 0.1, 0.3],
+        "surface": {0.1: [-0.1, 0.0, 0.1, 0.3], 1.0: [-0.1, 0.0, 0.3, 1.0]},
+        "shear_step_fraction": None,  # the default rule (0.001)
+        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "step_fraction": [0.002, 0.001, 0.0005],
+                 "tol": [1e-4, 1e-5], "seeds": [1, 2, 3]},
+    },
+}
+
+
+@dataclass
+class Run:
+    name: str
+    study: str                  # samples, k0, yield, steady, surface, conv
+    case: dict                  # the case as nested dicts/lists (written as TOML)
+    deps: list = field(default_factory=list)   # runs it starts from
+    meta: dict = field(default_factory=dict)   # material, sigma_star, densify_sigma, ...
+
+
+def fmt_sigma(s: float) -> str:
+    return f"{s:g}".replace("-", "m")
+
+
+# ---------------------------------------------------------------- TOML
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        r = repr(v)
+        return r if ("." in r or "e" in r or "inf" in r or "nan" in r) else r + ".0"
+    if isinstance(v, str):
+        return json.dumps(v)
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"no TOML for {v!r}")
+
+
+def to_toml(case: dict, header: str = "") -> str:
+    """Tables (dict values) as [name], lists of dicts as [[name]]."""
+    out = [f"# {line}" for line in header.splitlines()] if header else []
+    for name, body in case.items():
+        blocks = body if isinstance(body, list) else [body]
+        for b in blocks:
+            out.append("")
+            out.append(f"[[{name}]]" if isinstance(body, list) else f"[{name}]")
+            for k, v in b.items():
+                out.append(f"{k} = {_toml_value(v)}")
+    return "\n".join(out).lstrip("\n") + "\n"
+
+
+# ---------------------------------------------------------------- cases
+def _laws(material: str) -> dict:
+    return {k: dict(v) for k, v in COHESIONLESS_LAWS.items()} if material == "coh" else {}
+
+
+def _confine(sigma: float, max_steps: int) -> dict:
+    """Confinement, stopped at the equilibrium criterion or after about `max_steps` steps: max_time is
+    max_steps dt with the stage's dt rule (0.05 <d> / v_ref, v_ref = sqrt(max(|sigma|, 0.01 scale) / rho))."""
+    v_ref = math.sqrt(max(abs(sigma), 0.01) * STRESS_SCALE / DENSITY)
+    return {"kind": "confine", "sigma_star": sigma, "max_time": round(max_steps * 0.05 * D_MEAN / v_ref, 4)}
+
+
+def _test_confine(sigma: float, P: dict) -> dict:
+    return {**_confine(sigma, P["confine_max_steps"]), **P["test_confine"]}
+
+
+def _shear(sigma: float, gamma_max: float, step_fraction) -> dict:
+    st = {"kind": "shear", "sigma_star": sigma, "gamma_max": gamma_max}
+    if step_fraction:
+        st["step_fraction"] = step_fraction
+    return st
+
+
+def _from_case(src: str, material: str, stages: list, solver: dict, checkpoint_every: int = 20000) -> dict:
+    case = {"sample": {"from": f"../runs/{src}"}, "solver": dict(solver)}
+    case.update(_laws(material))
+    case["stage"] = stages
+    case["output"] = {"checkpoint_every": checkpoint_every}
+    return case
+
+
+def build_runs(scale: str) -> list[Run]:
+    P = SCALES[scale]
+    n = P["n"]
+    sf = P["shear_step_fraction"]
+    runs: list[Run] = []
+
+    # (a) samples: an aggregation per material, then densifications from it.
+    for mat in ("cem", "coh"):
+        agg = f"agg_{mat}"
+        case = {"sample": {"n": n, "seed": 1}, "solver": dict(CONSTRUCTION_SOLVER)}
+        case.update(_laws(mat))
+        case["stage"] = [{"kind": "aggregate", "ke_ratio": 1e-3, "max_time": 200.0}]
+        case["output"] = {"checkpoint_every": 5000}
+        runs.append(Run(agg, "samples", case, [], {"material": mat, "kind": "aggregate"}))
+        for s in P["densify_sigma"]:
+            name = f"dens_{mat}_s{fmt_sigma(s)}"
+            case = _from_case(agg, mat, [{"kind": "densify", "sigma_star": s, **P["densify"]}],
+                              CONSTRUCTION_SOLVER, 5000)
+            runs.append(Run(name, "samples", case, [agg], {"material": mat, "kind": "densify", "sigma_star": s}))
+
+    ref = {"cem": "dens_cem_s0.01", "coh": "dens_coh_s0.01"}
+
+    # (b) K0: confinement only.
+    for mat, sigmas in (("cem", P["k0_sigma"]), ("coh", P["k0_coh_sigma"])):
+        for s in sigmas:
+            name = f"k0_{mat}_s{fmt_sigma(s)}"
+            runs.append(Run(name, "k0", _from_case(ref[mat], mat, [_confine(s, P["confine_max_steps"])], TEST_SOLVER), [ref[mat]],
+                            {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))
+
+    # (c) yield tests: confine + short shear.
+    for s in P["yield_sigma"]:
+        name = f"yield_s{fmt_sigma(s)}"
+        stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf)]
+        runs.append(Run(name, "yield", _from_case(ref["cem"], "cem", stages, TEST_SOLVER), [ref["cem"]],
+                        {"material": "cem", "sigma_star": s, "densify_sigma": 0.01}))
+
+    # (d) steady state: confine + long shear; the cohesionless reference too.
+    for mat, sigmas in (("cem", P["steady_sigma"]), ("coh", P["steady_coh_sigma"])):
+        for s in sigmas:
+            name = f"steady_{mat}_s{fmt_sigma(s)}"
+            stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf)]
+            runs.append(Run(name, "steady", _from_case(ref[mat], mat, stages, TEST_SOLVER), [ref[mat]],
+                            {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))
+
+    # (e) Fig. 19: yield surfaces of denser samples (0.01: the yield tests above).
+    for dens, sigmas in P["surface"].items():
+        src = f"dens_cem_s{fmt_sigma(dens)}"
+        for s in sigmas:
+            name = f"surf_d{fmt_sigma(dens)}_s{fmt_sigma(s)}"
+            stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf)]
+            runs.append(Run(name, "surface", _from_case(src, "cem", stages, TEST_SOLVER), [src],
+                            {"material": "cem", "sigma_star": s, "densify_sigma": dens}))
+
+    # (f) convergence: 400 disks, shear at sigma* = 0.02, dt and tol varied, seeds.
+    C = P["conv"]
+    for seed in C["seeds"]:
+        src = f"conv_sample_seed{seed}"
+        case = {"sample": {"n": C["n"], "seed": seed}, "solver": dict(CONSTRUCTION_SOLVER),
+                "stage": [{"kind": "aggregate", "ke_ratio": 1e-3, "max_time": 200.0},
+                          {"kind": "densify", "sigma_star": 0.01, **P["densify"]}],
+                "output": {"checkpoint_every": 5000}}
+        runs.append(Run(src, "conv_sample", case, [], {"material": "cem", "seed": seed}))
+        for f in C["step_fraction"]:
+            for tol in C["tol"]:
+                name = f"conv_seed{seed}_sf{f:g}_tol{tol:g}"
+                solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": 1000}
+                stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
+                runs.append(Run(name, "conv", _from_case(src, "cem", stages, solver), [src],
+                                {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
+                                 "sigma_star": C["sigma"]}))
+    return sorted(runs, key=_priority)
+
+
+def _priority(r: Run) -> int:
+    """Start order among the runs that are ready: the samples the tests start from, then the studies
+    from the cheapest (so that an interrupted study has as many figures as possible), the longest last."""
+    if r.study == "samples":
+        return 0 if (r.meta.get("kind") == "aggregate" or r.meta.get("sigma_star") == 0.01) else 4
+    return {"k0": 1, "yield": 2, "steady": 3, "surface": 5, "conv_sample": 6, "conv": 7}.get(r.study, 8)
+
+
+STUDY_OF_ONLY = {
+    # --only NAME selects these studies (and what they start from).
+    "samples": {"samples"}, "k0": {"k0"}, "yield": {"yield"}, "steady": {"steady"},
+    "surface": {"surface"}, "conv": {"conv", "conv_sample"},
+}
+
+
+def select(runs: list[Run], only: list[str] | None) -> list[Run]:
+    """The runs of the studies (or run names) in `only`, with their dependencies."""
+    if not only:
+        return runs
+    by_name = {r.name: r for r in runs}
+    wanted: set[str] = set()
+    for o in only:
+        if o in STUDY_OF_ONLY:
+            wanted |= {r.name for r in runs if r.study in STUDY_OF_ONLY[o]}
+        elif o in by_name:
+            wanted.add(o)
+        else:
+            raise SystemExit(f"run_studies: --only {o}: not a study ({', '.join(STUDY_OF_ONLY)}) nor a run name")
+    todo = list(wanted)
+    while todo:
+        for d in by_name[todo.pop()].deps:
+            if d not in wanted:
+                wanted.add(d)
+                todo.append(d)
+    return [r for r in runs if r.name in wanted]
+
+
+def write_cases(runs: list[Run], out: Path, scale: str) -> None:
+    (out / "cases").mkdir(parents=True, exist_ok=True)
+    for r in runs:
+        header = f"cemcd study '{r.study}' ({scale} scale), run {r.name}; written by scripts/studies/run_studies.py"
+        text = to_toml(r.case, header)
+        path = out / "cases" / f"{r.name}.toml"
+        if not path.exists() or path.read_text() != text:  # keep the file (and its mtime) when unchanged
+            path.write_text(text)
+    manifest = {"scale": scale, "params": {k: v for k, v in SCALES[scale].items() if k != "surface"},
+                "surface": {f"{k:g}": v for k, v in SCALES[scale]["surface"].items()},
+                "runs": [{"name": r.name, "study": r.study, "deps": r.deps, "meta": r.meta} for r in runs]}
+    (out / "study.json").write_text(json.dumps(manifest, indent=1) + "\n")

@@ -1,0 +1,183 @@
+// [sample] from = "DIR": a case that starts from the final state of an
+// earlier run (DIR/checkpoint.bin). The earlier run is the 64-disk protocol
+// case cut to aggregate + densify; a second case `from` it runs a confine and
+// a short shear. Checks: it starts where the first ended (same disks, same
+// void ratio), its own stages run, --resume of it works, and a bad `from` (no
+// folder, no checkpoint, a damaged one, an unfinished run, other [sample]
+// keys or [[disk]] with it, the box in [world]) exits 2 naming the key and
+// leaves the output folder untouched.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+
+namespace cemcd::test {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const char* const kSource = R"(
+[sample]
+n = 64
+seed = 3
+[solver]
+max_iter = 300
+[[stage]]
+kind = "aggregate"
+step_fraction = 0.01
+ke_ratio = 1e-2
+max_time = 3.0
+[[stage]]
+kind = "densify"
+step_fraction = 0.05
+sigma_star = 0.01
+speed_tol = 1e-2
+window_steps = 10
+max_time = 20.0
+[output]
+checkpoint_every = 100
+)";
+
+std::string test_case(const std::string& from) {
+  return "[sample]\nfrom = \"" + from + "\"\n" + R"(
+[solver]
+max_iter = 300
+[[stage]]
+kind = "confine"
+step_fraction = 0.05
+sigma_star = 0.05
+speed_tol = 1e-2
+window_steps = 10
+max_time = 20.0
+[[stage]]
+kind = "shear"
+step_fraction = 0.002
+sigma_star = 0.05
+gamma_max = 0.05
+[output]
+checkpoint_every = 100
+)";
+}
+
+json summary_of(const fs::path& dir) { return json::parse(read_text(dir / "summary.json")); }
+
+// The source run, made once for the whole suite.
+class SampleFrom : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir();
+    write_text(*tmp_ / "source.toml", kSource);
+    const RunResult r = run_cemcd({"run", (*tmp_ / "source.toml").string(), "--out", (*tmp_ / "src").string()},
+                                  tmp_->path());
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  static void TearDownTestSuite() {
+    delete tmp_;
+    tmp_ = nullptr;
+  }
+  static TempDir* tmp_;
+  const fs::path& dir() const { return tmp_->path(); }
+
+  // Writes NAME.toml with `text` and runs it into NAME.out.
+  RunResult run(const std::string& name, const std::string& text, const std::vector<std::string>& extra = {}) {
+    write_text(dir() / (name + ".toml"), text);
+    std::vector<std::string> args = {"run", (dir() / (name + ".toml")).string(), "--out",
+                                     (dir() / (name + ".out")).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_cemcd(args, dir());
+  }
+
+  void expect_rejected(const std::string& name, const std::string& text, const std::string& key) {
+    const RunResult r = run(name, text);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(key), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir() / (name + ".out"))) << "the output folder was touched";
+  }
+};
+TempDir* SampleFrom::tmp_ = nullptr;
+
+TEST_F(SampleFrom, StartsFromTheFinalStateAndRunsItsOwnStages) {
+  const RunResult r = run("test", test_case("src"));  // relative to the case file's folder
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json src = summary_of(dir() / "src");
+  const json s = summary_of(dir() / "test.out");
+  EXPECT_EQ(s["disks"], src["disks"]);
+  ASSERT_EQ(s["stages"].size(), 2u);
+  EXPECT_EQ(s["stages"][0]["kind"], "confine");
+  EXPECT_EQ(s["stages"][1]["kind"], "shear");
+  EXPECT_TRUE(s["stages"][1]["criterion_met"].get<bool>());
+  EXPECT_GT(s["stages"][1]["peak_q_star"]["value"].get<double>(), 0.0);
+  // The world's step count goes on from the saved state, and the void ratio
+  // starts close to the densified one.
+  const auto lines = lines_of(read_text(dir() / "test.out" / "series.csv"));
+  ASSERT_GE(lines.size(), 2u);
+  const auto first = split_csv(lines[1]);
+  EXPECT_GT(std::stoll(first[0]), src["steps"]["value"].get<long long>());
+  EXPECT_NEAR(std::stod(first[11]), src["void_ratio"]["value"].get<double>(), 0.02);
+  // The resolved case records the source checkpoint's hash.
+  EXPECT_NE(read_text(dir() / "test.out" / "case_resolved.toml").find("# sample.from"), std::string::npos);
+}
+
+TEST_F(SampleFrom, AbsolutePathAndResumeGiveTheSameResults) {
+  const std::string text = test_case((dir() / "src").string());
+  ASSERT_EQ(run("whole", text).status, 0);
+  // Stop a few hundred steps into the case (the world's step index goes on from the source's).
+  const long long start = summary_of(dir() / "src")["steps"]["value"].get<long long>();
+  const RunResult stopped = run("parts", text, {"--stop-after-steps", std::to_string(start + 150)});
+  ASSERT_EQ(stopped.status, 0) << stopped.err;
+  EXPECT_FALSE(fs::exists(dir() / "parts.out" / "summary.json"));
+  const RunResult resumed = run("parts", text, {"--resume"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(read_text(dir() / "parts.out" / "summary.json"), read_text(dir() / "whole.out" / "summary.json"));
+  EXPECT_EQ(read_text(dir() / "parts.out" / "series.csv"), read_text(dir() / "whole.out" / "series.csv"));
+}
+
+TEST_F(SampleFrom, BadFromExits2NamingTheKey) {
+  expect_rejected("missing", test_case("no_such_run"), "sample.from");
+  fs::create_directories(dir() / "empty_run");
+  expect_rejected("nockpt", test_case("empty_run"), "sample.from");
+  // A damaged checkpoint.
+  fs::create_directories(dir() / "damaged");
+  write_text(dir() / "damaged" / "summary.json", "{}");
+  std::string bytes = read_text(dir() / "src" / "checkpoint.bin");
+  write_text(dir() / "damaged" / "checkpoint.bin", bytes.substr(0, bytes.size() / 2));
+  expect_rejected("damaged", test_case("damaged"), "sample.from");
+  // An unfinished run: a checkpoint but no summary.json.
+  fs::create_directories(dir() / "unfinished");
+  fs::copy_file(dir() / "src" / "checkpoint.bin", dir() / "unfinished" / "checkpoint.bin");
+  expect_rejected("unfinished", test_case("unfinished"), "sample.from");
+  // Other keys with it.
+  std::string with_n = test_case("src");
+  with_n.insert(with_n.find('\n') + 1, "n = 10\n");
+  expect_rejected("with_n", with_n, "sample.n");
+  expect_rejected("with_disk", test_case("src") + "\n[[disk]]\nx = 0.0\ny = 0.0\nr = 0.005\n", "sample.from");
+  expect_rejected("with_wall", test_case("src") + "\n[world]\ntop_wall = 1.0\n", "world.top_wall");
+}
+
+TEST_F(SampleFrom, ResumeRefusesAChangedSource) {
+  // A copy of the source, so that changing it leaves the others alone.
+  fs::create_directories(dir() / "src2");
+  for (const char* f : {"checkpoint.bin", "summary.json"})
+    fs::copy_file(dir() / "src" / f, dir() / "src2" / f);
+  const std::string text = test_case("src2");
+  const long long start = summary_of(dir() / "src")["steps"]["value"].get<long long>();
+  ASSERT_EQ(run("changed", text, {"--stop-after-steps", std::to_string(start + 50)}).status, 0);
+  // Another valid final state in its place: the source case with another seed.
+  std::string other = kSource;
+  other.replace(other.find("seed = 3"), 8, "seed = 4");
+  write_text(dir() / "other.toml", other);
+  ASSERT_EQ(run_cemcd({"run", (dir() / "other.toml").string(), "--out", (dir() / "other").string()}, dir()).status,
+            0);
+  fs::copy_file(dir() / "other" / "checkpoint.bin", dir() / "src2" / "checkpoint.bin",
+                fs::copy_options::overwrite_existing);
+  const RunResult r = run("changed", text, {"--resume"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cemcd::test

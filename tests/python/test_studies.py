@@ -1,0 +1,173 @@
+"""scripts/studies: the generated cases are valid TOML that `cemcd run`
+accepts (a few steps of some of them, the `from` ones on a tiny finished
+source run), the plots and the report run on a tiny synthetic study, and the
+band/yield fields are read from a real summary.json. Fast (< 30 s)."""
+import json
+import math
+import shutil
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts" / "studies"))
+
+import studies  # noqa: E402
+import plots  # noqa: E402
+import report  # noqa: E402
+from results_io import Study  # noqa: E402
+
+CEMCD = ROOT / "build" / "standalone" / "cemcd"
+needs_cemcd = pytest.mark.skipif(not CEMCD.exists(), reason="cemcd not built (scripts/setup.sh)")
+
+TINY_SOURCE = """
+[sample]
+n = 64
+seed = 3
+[solver]
+max_iter = 300
+[[stage]]
+kind = "aggregate"
+step_fraction = 0.01
+ke_ratio = 1e-2
+max_time = 3.0
+[[stage]]
+kind = "densify"
+step_fraction = 0.05
+sigma_star = 0.01
+speed_tol = 1e-2
+window_steps = 10
+max_time = 20.0
+[output]
+checkpoint_every = 100
+"""
+
+
+def cemcd(*args, cwd=None):
+    return subprocess.run([str(CEMCD), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=60)
+
+
+@pytest.mark.parametrize("scale", sorted(studies.SCALES))
+def test_cases_are_valid_toml_with_known_structure(scale, tmp_path):
+    runs = studies.build_runs(scale)
+    names = [r.name for r in runs]
+    assert len(names) == len(set(names))
+    studies.write_cases(runs, tmp_path, scale)
+    by = {r.name: r for r in runs}
+    for r in runs:
+        case = tomllib.loads((tmp_path / "cases" / f"{r.name}.toml").read_text())
+        assert case["stage"], r.name
+        for d in r.deps:  # dependencies exist and come from `from`
+            assert d in by
+            assert case["sample"] == {"from": f"../runs/{d}"}
+        if r.meta.get("material") == "coh":
+            for t in ("construction", "initial", "residual"):
+                assert case[t] == {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0}
+    # Dependency order: every source is scheduled before (sorted by priority) or is a sample run.
+    man = json.loads((tmp_path / "study.json").read_text())
+    assert {r["name"] for r in man["runs"]} == set(names)
+    assert studies.select(runs, ["steady"]) and all(
+        r.study in ("steady", "samples") for r in studies.select(runs, ["steady"]))
+
+
+@needs_cemcd
+def test_cemcd_accepts_generated_cases(tmp_path):
+    runs = {r.name: r for r in studies.build_runs("small")}
+    studies.write_cases(list(runs.values()), tmp_path, "small")
+    # A sample case: a few steps, on fewer disks.
+    r = cemcd("run", tmp_path / "cases" / "agg_coh.toml", "--out", tmp_path / "runs" / "agg_coh",
+              "--set", "sample.n=36", "--stop-after-steps", "50")
+    assert r.returncode == 0, r.stderr
+    # The tiny finished source as "dens_cem_s0.01", then a generated test case from it, to the end.
+    (tmp_path / "src.toml").write_text(TINY_SOURCE)
+    r = cemcd("run", tmp_path / "src.toml", "--out", tmp_path / "runs" / "dens_cem_s0.01")
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "runs" / "yield_s0.05"
+    r = cemcd("run", tmp_path / "cases" / "yield_s0.05.toml", "--out", out, "--set", "stage.1.gamma_max=0.02",
+              "--set", "solver.max_iter=200")
+    assert r.returncode == 0, r.stderr
+    # The band / yield fields as the plots read them.
+    st = Study(tmp_path)
+    summ = json.loads((out / "summary.json").read_text())
+    shear = [s for s in summ["stages"] if s["kind"] == "shear"][0]
+    for key in ("peak_q_star", "peak_p_star", "d_eps_p", "d_eps_q", "band_thickness_d", "band_void_ratio",
+                "steady_ratio", "inertia_number"):
+        v = st.value("yield_s0.05", "shear", key)
+        assert v == shear[key]["value"] or (math.isnan(v) and shear[key]["value"] is None), key
+    h, rows = plots.data_fig12(st)
+    assert rows and rows[0][0] == "yield_s0.05" and rows[0][6] == shear["peak_q_star"]["value"]
+    assert st.series("yield_s0.05", "shear")["gamma"].size > 0
+    # A damaged source: exit 2 naming sample.from.
+    (tmp_path / "runs" / "dens_cem_s0.01" / "checkpoint.bin").write_bytes(b"garbage")
+    r = cemcd("run", tmp_path / "cases" / "yield_s0.1.toml", "--out", tmp_path / "runs" / "yield_s0.1")
+    assert r.returncode == 2 and "sample.from" in r.stderr
+
+
+def _fake_study(out: Path):
+    """A synthetic study: every run of the small scale 'finished' with made-up numbers."""
+    runs = studies.build_runs("small")
+    studies.write_cases(runs, out, "small")
+    header = ("step,time,stage,gamma,p_star,q_star,eps_p,eps_q,void_ratio,y_wall,kappa,band_void_ratio,band_kappa,"
+              "band_thickness_d,inertia_number")
+    timings = {}
+    for i, r in enumerate(runs):
+        d = out / "runs" / r.name
+        d.mkdir(parents=True)
+        s = r.meta.get("sigma_star", 0.01) or 0.0
+        dens = r.meta.get("densify_sigma", s)
+        e = 0.6 - 0.1 * math.log10(max(dens, 1e-3) / 0.01) - (0.05 if r.meta.get("material") == "coh" else 0)
+        def v(x):
+            return {"value": x, "unit": "dimensionless"}
+        stages = []
+        if r.study == "samples" or r.study == "conv_sample":
+            stages.append({"kind": r.meta.get("kind", "densify"), "void_ratio": v(e), "p_star": v(s),
+                           "timed_out": False})
+        else:
+            stages.append({"kind": "confine", "void_ratio": v(e), "p_star": v(s + 0.01), "q_star": v(0.3 * s),
+                           "eps_p": v(0.001), "y_wall": v(0.25), "timed_out": False})
+            if r.study != "k0":
+                stages.append({"kind": "shear", "void_ratio": v(e + 0.01), "peak_q_star": v(0.1 + s),
+                               "peak_p_star": v(s + 0.01), "peak_eps_q": v(0.01), "d_eps_p": v(0.001 - 0.01 * s),
+                               "d_eps_q": v(0.01), "dilatancy_angle": v(5.0), "steady_ratio": v(0.5),
+                               "steady_q_star": v(0.5 * s + 0.01), "steady_p_star": v(s + 0.01),
+                               "band_thickness_d": v(8 + 30 * s), "band_void_ratio": v(0.3),
+                               "band_kappa": v(0.02), "inertia_number": v(5e-4), "y_wall": v(0.25),
+                               "layer_height": v(0.01)})
+        (d / "summary.json").write_text(json.dumps({"stages": stages}))
+        lines = [header]
+        for k in range(20):
+            g = 0.05 * k
+            lines.append(f"{k},{k},{stages[-1]['kind']},{g},{s + 0.01},{0.1 * math.sin(g) + s},{-0.01 * g},{g},"
+                         f"{e},{0.25 + 0.001 * g},0.5,{0.3 + 0.01 * g},{max(0, 0.5 - g)},{10},{5e-4}")
+        (d / "series.csv").write_text("\n".join(lines) + "\n")
+        prof = ["stage,gamma,layer,y_lo,y_hi,y_over_ywall,x_over_xwall,void_ratio,kappa,n_disks,n_contacts,n_bonded"]
+        for layer in range(10):
+            y = (layer + 0.5) / 10
+            prof.append(f"1,1.0,{layer},0,0,{y},{min(1, max(0, (y - 0.4) * 5))},0.3,0.1,10,10,1")
+        (d / "profile.csv").write_text("\n".join(prof) + "\n")
+        timings[r.name] = {"wall_s": 1.0 + i, "resumed": False}
+    timings["_invocations"] = [{"started": "now", "wall_s": 99.0, "runs_done": len(runs), "jobs": 2, "failed": []}]
+    (out / "timings.json").write_text(json.dumps(timings))
+
+
+def test_plots_and_report_on_synthetic_study(tmp_path):
+    _fake_study(tmp_path)
+    figdir = plots.make_all(tmp_path)
+    for name in ("fig08_void_ratio", "fig10_k0", "fig11_yield_tests", "fig12_yield_surface", "fig13_steady_state",
+                 "fig14_stress_paths", "fig15_profiles", "fig16_band_thickness", "fig17_band_void_ratio",
+                 "fig18_kappa", "fig19_compactness", "convergence"):
+        assert (figdir / f"{name}.png").stat().st_size > 1000, name
+        assert (figdir / f"{name}.csv").read_text().count("\n") >= 2, name
+    text = report.write_report(tmp_path).read_text()
+    for part in ("Fig. 8", "Fig. 10", "Fig. 12", "Fig. 16", "Fig. 19", "Convergence", "Wall time", "**agrees**"):
+        assert part in text, part
+    assert "section not written" not in text
+    # Fields as read: the band thickness of the fake steady run at sigma* 0.02.
+    st = Study(tmp_path)
+    assert st.value("steady_cem_s0.02", "shear", "band_thickness_d") == pytest.approx(8.6)
+    h, rows = plots.data_convergence(st)
+    table = plots.convergence_table(rows)
+    assert len(table) == 6 and all(t[2][0][2] == 3 for t in table)
