@@ -145,6 +145,7 @@ class Scene:
             O.periodic = True
             O.cell.setBox((width, 3.0 * top + 1.0, self.lz))
         self.wall_mass = wall_mass if wall_mass is not None else density * width * d_mean
+        self.attached_bottom = []
         self.wall = CemcdStressWall(wallId=self.top_id if self.top_id is not None else -1, width=width,
                                     mass=self.wall_mass, label='stressWall')
         self.ip2 = Ip2_CohFrictMat_CohFrictMat_CohFrictPhys(setCohesionNow=False, setCohesionOnNewContacts=False,
@@ -339,12 +340,18 @@ class Scene:
         overl = []
         touched = set()
         n_dd = 0
+        rigid_top = set(self.wall.attached) | {self.top_id}
+        rigid_bot = set(self.attached_bottom) | {self.bottom_id}
         for I in O.interactions:
             if not I.isReal:
                 continue
             g, p = I.geom, I.phys
             bonded = self.is_bonded(I)
             if not (bonded or g.penetrationDepth >= 0.0):
+                continue
+            # As the core: contacts inside one rigid body (a wall and the disks
+            # attached to it) are not contacts of the solve and not counted.
+            if {I.id1, I.id2} <= rigid_top or {I.id1, I.id2} <= rigid_bot:
                 continue
             n_contacts += 1
             n_bonded += bonded
@@ -406,6 +413,7 @@ class Scene:
                 gap = -I.geom.penetrationDepth
                 if self.is_bonded(I) or gap < self.law.delta_c * 2 * self.radius[disk] or I.phys.normalForce.norm() > 0:
                     (bot if self.bottom_id in ids else top).append(disk)
+        self.attached_bottom = sorted(set(bot))
         for i in bot:
             O.bodies[i].dynamic = False
             O.bodies[i].state.vel = (0, 0, 0)

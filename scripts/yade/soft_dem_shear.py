@@ -152,9 +152,10 @@ if __name__ == '__main__':
     ap.add_argument('--damping', type=float, default=0.2)
     ap.add_argument('--gamma-from', type=float, default=None)
     ap.add_argument('--row-gamma', type=float, default=0.005, help='a series row every this much gamma while shearing')
+    ap.add_argument('--max-time', type=float, default=200.0, help='confinement: s of simulated time at most')
     ap.add_argument('--bonds', choices=('omega', 'fragile'), default='omega',
                     help="omega: plastic bonds breaking after Omega l of relative displacement (the paper's rule, "
                          "checked every 100 steps); fragile: YADE's brittle bonds")
     a = ap.parse_args()
     run(a.json, a.out, a.cohesionless, a.sigma_star, a.gamma_max, a.rate, a.kn, a.damping, gamma_from=a.gamma_from,
-        bonds=a.bonds, row_gamma=a.row_gamma)
+        bonds=a.bonds, row_gamma=a.row_gamma, max_time=a.max_time)
