@@ -64,13 +64,7 @@ void protocol_common(ordered_json& j, const StageEnd& e, const CaseDef& def, con
 
 Equilibrium equilibrium_figures(const World& world, const StageProgress& p, double wall_force_y) {
   const WorldState& s = world.state();
-  const Disks& d = s.disks;
-  double mass = 0.0;
-  for (std::size_t k = 0; k < d.size(); ++k) {
-    if (d.flags[k] & (kFixed | kOnBottomWall | kOnTopWall)) continue;
-    mass += s.density * M_PI * d.r[k] * d.r[k];
-  }
-  const double rms = mass > 0.0 ? std::sqrt(2.0 * world.kinetic_energy() / mass) : 0.0;
+  const double rms = rms_disk_speed(world);
   const double sigma_ref = p.v_ref * p.v_ref * s.density;
   Equilibrium e;
   e.rms_speed_ratio = rms / p.v_ref;

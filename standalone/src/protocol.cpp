@@ -30,14 +30,6 @@ double wall_height(const World& world) {
   return s.top.y - s.bottom.y;
 }
 
-double stage_gamma(const World& world, const StageProgress& p) {
-  return (world.state().top.x_shift - p.x_shift0) / wall_height(world);
-}
-
-namespace {
-
-// Mass-weighted rms speed of the free disks, m/s: robust to a few rattlers
-// (a spinning loose cluster in a pore keeps its energy for ever).
 double rms_disk_speed(const World& world) {
   const WorldState& s = world.state();
   const Disks& d = s.disks;
@@ -48,6 +40,12 @@ double rms_disk_speed(const World& world) {
   }
   return mass > 0.0 ? std::sqrt(2.0 * world.kinetic_energy() / mass) : 0.0;
 }
+
+double stage_gamma(const World& world, const StageProgress& p) {
+  return (world.state().top.x_shift - p.x_shift0) / wall_height(world);
+}
+
+namespace {
 
 void require_box(const World& world) {
   const WorldState& s = world.state();

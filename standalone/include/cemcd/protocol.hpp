@@ -92,5 +92,9 @@ bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws
 double stage_gamma(const World& world, const StageProgress& progress);
 // Height of the top wall above the bottom wall, m.
 double wall_height(const World& world);
+// Mass-weighted rms speed of the free disks, m/s: the equilibrium criterion's
+// measure, robust to a few rattlers (a spinning loose cluster in a pore keeps
+// its energy for ever).
+double rms_disk_speed(const World& world);
 
 }  // namespace cemcd
