@@ -6,7 +6,12 @@ Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True), YADE
 2025.2.0 (pkg/dem/CohesiveFrictionalContactLaw.cpp). NewtonIntegrator with
 Cundall's non-viscous damping (NewtonIntegrator.damping, 0.2 by default here:
 the YADE documentation's usual value for quasi-static loading; 0 for the
-dynamic checks). Periodic cell in x; flat walls are Box bodies.
+dynamic checks). Periodic cell in x (InsertionSortCollider with
+allowBiggerThanPeriod=True and sortAxis=1: with the default sort axis x the
+wall boxes, wider than the period, miss most of their contacts); flat walls
+are Box bodies; the top wall's stress control is CemcdStressWall (C++, in
+libcemcd_yade.so: the wall's mass, imposed stress and horizontal velocity, the
+disks attached to it at the shear start). Time step 0.3 min_i sqrt(m_i/(E r_i)).
 
 Mapping of the paper's 2D model (per unit thickness) onto YADE's 3D spheres
 -----------------------------------------------------------------------------
@@ -44,13 +49,20 @@ Mapping of the paper's 2D model (per unit thickness) onto YADE's 3D spheres
   never-bonded contact has no adhesion, and with always_use_moment_law=False
   no moment at all (mu_r = 0); new contacts get no cohesion
   (setCohesionOnNewContacts=False after bonding).
-* Rupture: NOT the same mechanism. YADE (fragile=True) breaks a bond the first
-  time one of the three thresholds is exceeded (brittle); the paper's bond
-  carries its thresholds plastically and breaks once the relative
+* Rupture. YADE's own bonds (fragile=True, Scene(bonds='fragile')) break the
+  first time one of the three thresholds is exceeded (brittle). The paper's
+  bond carries its thresholds plastically and breaks once the relative
   displacement of its material points exceeds Omega = 0.005 l (opening,
-  sliding and rolling all count). YADE's fragile=False (plastic in tension with
-  unpMax) has no rupture in shear or rolling. So thresholds agree, post-peak
-  bond ductility does not.
+  sliding and rolling all count); YADE has no such rule (fragile=False is
+  plastic, and its unpMax >= 0 makes the tension brittle again: see
+  checkPlasticity()). Scene(bonds='omega'), the default: fragile=False with
+  unpMax = -1 (plastic in tension, shear and rolling at the thresholds above),
+  and the paper's rupture rule evaluated by check_bonds() on the YADE bodies
+  every 100 steps (cemcd's bond_displacement(): the material point of the
+  other body, fixed at bonding in its frame, seen from the anchor disk's
+  frame; the displacement per 100 steps is below 2 % of Omega l in the tests);
+  a broken bond gets no adhesion, maxRollPl = 0 (the residual law) and
+  unp = 0, unpMax = 0 (YADE's law then drops it at the next tension).
 * Bond creation at the test start: every pair with gap < delta_c l is bonded
   (as cemcd's bond_close_pairs): Ig2 interactionDetectionFactor = 1 + delta_c
   for spheres (gap < (f-1)(r1+r2)) and 1 + 2 delta_c for the walls

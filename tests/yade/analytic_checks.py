@@ -9,7 +9,8 @@ values, each within 1 %:
 Contact dynamics is rigid: a constant load 0.5 % below a threshold must hold,
 0.5 % above it must fail (the threshold is bracketed to 0.5 %). The soft DEM
 is loaded by a slow ramp; its rupture / rolling load is the load when the bond
-breaks (YADE's fragile bonds break at the first threshold exceedance).
+breaks (YADE's fragile bonds, bonds='fragile', break at the first threshold
+exceedance: the load at which the threshold is reached).
     scripts/yade/run_yade.sh --python tests/yade/analytic_checks.py
 Prints PASS/FAIL; exit status 0/1.
 """
@@ -85,7 +86,11 @@ report('rupture', 'contact dynamics', f_a_pair if (held and broke) else float('n
 
 
 def dem_ramp(law, disks, walls, fixed, loaded, direction, expected, what, damping=0.2, ramp_time=2.0):
-    S = sd.Scene(disks, 1.0, 0.0, 1.0, law, density=RHO, d_mean=2 * R, walls=walls, periodic=False, damping=damping)
+    # bonds='fragile': YADE's bond breaks when the threshold is reached, so the
+    # load at rupture is the threshold itself (with the default 'omega' bonds
+    # it would be the load after a further plastic displacement Omega l).
+    S = sd.Scene(disks, 1.0, 0.0, 1.0, law, density=RHO, d_mean=2 * R, walls=walls, periodic=False, damping=damping,
+                 bonds='fragile')
     for i in fixed:
         O.bodies[i].dynamic = False
     nb = S.bond_pairs()

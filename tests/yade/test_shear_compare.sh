@@ -7,6 +7,8 @@
 #   tests/yade/test_shear_compare.sh      (root; the plugin must be built)
 # CEMCD_YADE_SHEAR_GAMMA (default 0.6), CEMCD_YADE_SHEAR_SIGMA (sigma*, 0.1),
 # CEMCD_YADE_SHEAR_CASES ("cohesionless cemented"), CEMCD_YADE_SHEAR_CONFINE_TIME (s, 10).
+# CEMCD_YADE_SHEAR_REPORT_ONLY=1: print the tables, exit 0 unless a run failed
+# (the targets are then reported, not enforced; the default enforces them).
 set -uo pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd -P)"
 NAME=test_shear_compare
@@ -33,12 +35,16 @@ for c in $CASES; do
     wait $p2; r2=$?
     if [ $r1 != 0 ] || [ $r2 != 0 ]; then
         tail -n 20 "$OUT/$c.cd.log" "$OUT/$c.dem.log"
-        echo "FAIL: $NAME: $c: a run failed (cd rc=$r1, dem rc=$r2)"; fail=1; continue
+        echo "FAIL: $NAME: $c: a run failed (cd rc=$r1, dem rc=$r2)"; fail=1; runfail=1; continue
     fi
     grep -h '^\[' "$OUT/$c.cd.log" "$OUT/$c.dem.log"
     /usr/bin/python3 tests/yade/shear_compare.py "$c" "$OUT/$c/cd" "$OUT/$c/dem" | tee "$OUT/$c.compare.md"
     [ "${PIPESTATUS[0]}" = 0 ] || fail=1
 done
 if [ $fail = 0 ]; then echo "PASS: $NAME: all targets met ($CASES)"; exit 0; fi
+if [ -n "${CEMCD_YADE_SHEAR_REPORT_ONLY:-}" ] && [ "${runfail:-0}" = 0 ]; then
+    echo "REPORT: $NAME: targets not all met (tables above; $OUT); CEMCD_YADE_SHEAR_REPORT_ONLY=1: not a failure"
+    exit 0
+fi
 echo "FAIL: $NAME: targets not met or runs failed (tables above; $OUT)"
 exit 1
