@@ -42,7 +42,10 @@ def cell(v):
     if isinstance(v, int):
         return str(v)
     if isinstance(v, float):
-        return '' if math.isnan(v) else repr(v)
+        if math.isnan(v):
+            return ''
+        t = repr(v)
+        return t[:-2] if t.endswith('.0') else t  # 0.0 -> '0', as fmt's {} writes it
     return str(v)
 
 
@@ -149,8 +152,7 @@ def export_packing(eng, path):
         contacts.append([body_to_core[i], body_to_core.get(j, j), gap, l, bool(bonded)])
     o = eng.observe()
     data = dict(width=O.cell.size[0] if O.periodic else eng.periodicWidth,
-                bottom=float(O.bodies[eng.bottomWallId].state.pos[1] + O.bodies[eng.bottomWallId].shape.extents[1]),
-                top=float(O.bodies[eng.topWallId].state.pos[1] - O.bodies[eng.topWallId].shape.extents[1]),
+                bottom=o['bottom_wall_y'], top=o['top_wall_y'],
                 density=mat.density, d_mean=eng.dMean, stress_scale=eng.stressScale, delta_c=mat.delta_c,
                 disks=[[d[1], d[2], d[7]] for d in disks], contacts=contacts, void_ratio=o['void_ratio'])
     with open(path, 'w') as f:

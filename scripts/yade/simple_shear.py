@@ -38,10 +38,14 @@ def scene_from_json(path, material, label='cd', d_mean=None, **engine_kw):
     O.reset()
     mat = O.materials.append(CemcdMat(density=data['density'], label='cemcdMat', **material))
     cy.add_disks(data['disks'], mat)
-    cy.walls_and_cell(data['width'], data['bottom'], data['top'])
+    ib, it = cy.walls_and_cell(data['width'], data['bottom'], data['top'])
     if d_mean == 'disks':  # as the standalone program does for explicit disks: their mean diameter
         d_mean = sum(2.0 * d[2] for d in data['disks']) / len(data['disks'])
-    eng = CemcdEngine(label=label, dMean=d_mean or data['d_mean'], stressScale=data['stress_scale'], **engine_kw)
+    # The walls' y given exactly (a Box face, centre +- half thickness, may
+    # differ from it by a rounding); the boxes still receive the reactions and
+    # the top one is moved by the engine.
+    eng = CemcdEngine(label=label, dMean=d_mean or data['d_mean'], stressScale=data['stress_scale'],
+                      bottomWall=data['bottom'], topWall=data['top'], bottomWallId=ib, topWallId=it, **engine_kw)
     O.engines = [eng]
     O.dt = 1e-4
     eng.build()

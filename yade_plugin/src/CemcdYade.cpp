@@ -442,7 +442,7 @@ void CemcdEngine::writeBack()
 		vx[d.id[k]]                 = (f & cemcd::kFixed) ? 0.0 : sb.vx;
 		vy[d.id[k]]                 = (f & cemcd::kFixed) ? 0.0 : sb.vy;
 	}
-	if (topWallId >= 0 && s.top.present && std::isnan(topWall)) {
+	if (topWallId >= 0 && s.top.present) {
 		const shared_ptr<Body>& b = Body::byId(topWallId, scene);
 		if (b) {
 			State& st = *b->state;
@@ -616,6 +616,10 @@ py::dict CemcdEngine::observe()
 	o["wall_force_y"]   = r.wall_force_y;
 	o["inertia_number"] = r.inertia_number;
 	o["converged"]      = m.world->last_report().converged;
+	const cemcd::WorldState& st = m.world->state();
+	o["bottom_wall_y"]  = st.bottom.present ? st.bottom.y : std::numeric_limits<double>::quiet_NaN();
+	o["top_wall_y"]     = st.top.present ? st.top.y : std::numeric_limits<double>::quiet_NaN();
+	o["top_wall_x_shift"] = st.top.present ? st.top.x_shift : std::numeric_limits<double>::quiet_NaN();
 	return o;
 }
 
