@@ -14,6 +14,7 @@ ap.add_argument('--sigma-star', type=float, default=0.02)
 ap.add_argument('--gamma-max', type=float, default=0.3)
 ap.add_argument('--rate', type=float, default=0.01)
 ap.add_argument('--cohesionless', action='store_true')
+ap.add_argument('--confine-time', type=float, default=200.0, help='confine: max_time, s')
 a = ap.parse_args()
 d = json.load(open(a.packing))
 r = repr
@@ -26,6 +27,6 @@ with open(a.case, 'w') as f:
         f.write('[contact]\nh = 0.0\nsigma_a = 0.0\nmu_r = 0.0\n\n[initial]\nh = 0.0\nsigma_a = 0.0\nmu_r = 0.0\n\n')
     for (x, y, rad) in d['disks']:
         f.write(f'[[disk]]\nx = {r(float(x))}\ny = {r(float(y))}\nr = {r(float(rad))}\n')
-    f.write(f'\n[[stage]]\nkind = "confine"\nsigma_star = {a.sigma_star}\nmax_time = 200.0\n')
+    f.write(f'\n[[stage]]\nkind = "confine"\nsigma_star = {a.sigma_star}\nmax_time = {a.confine_time}\n')
     f.write(f'\n[[stage]]\nkind = "shear"\nsigma_star = {a.sigma_star}\ngamma_max = {a.gamma_max}\nrate = {a.rate}\n')
 print(f'wrote {a.case}: {len(d["disks"])} disks')

@@ -101,8 +101,11 @@ def sample_scene(n, seed=1, d_mean=0.01, material=None, density=2600.0, label='c
     s = CemcdEngine.generateSample(n, seed, d_mean)
     mat = O.materials.append(CemcdMat(density=density, label='cemcdMat', **(material or CEMENTED)))
     add_disks(s['disks'], mat)
-    walls_and_cell(s['width'], s['bottom'], s['top'])
-    eng = CemcdEngine(label=label, dMean=d_mean, **engine_kw)
+    ib, it = walls_and_cell(s['width'], s['bottom'], s['top'])
+    # Exact walls and width (see simple_shear.scene_from_json).
+    kw = dict(bottomWall=s['bottom'], topWall=s['top'], bottomWallId=ib, topWallId=it, periodicWidth=s['width'])
+    kw.update(engine_kw)
+    eng = CemcdEngine(label=label, dMean=d_mean, **kw)
     O.engines = [eng]
     O.dt = 1e-4  # replaced by each stage's own step
     eng.build()
@@ -151,7 +154,7 @@ def export_packing(eng, path):
     for (i, j, nx, ny, fn, ft, m, bonded, gap, l) in eng.contactList():
         contacts.append([body_to_core[i], body_to_core.get(j, j), gap, l, bool(bonded)])
     o = eng.observe()
-    data = dict(width=O.cell.size[0] if O.periodic else eng.periodicWidth,
+    data = dict(width=eng.periodicWidth if eng.periodicWidth > 0 else O.cell.size[0],
                 bottom=o['bottom_wall_y'], top=o['top_wall_y'],
                 density=mat.density, d_mean=eng.dMean, stress_scale=eng.stressScale, delta_c=mat.delta_c,
                 disks=[[d[1], d[2], d[7]] for d in disks], contacts=contacts, void_ratio=o['void_ratio'])

@@ -40,12 +40,16 @@ def scene_from_json(path, material, label='cd', d_mean=None, **engine_kw):
     cy.add_disks(data['disks'], mat)
     ib, it = cy.walls_and_cell(data['width'], data['bottom'], data['top'])
     if d_mean == 'disks':  # as the standalone program does for explicit disks: their mean diameter
-        d_mean = sum(2.0 * d[2] for d in data['disks']) / len(data['disks'])
-    # The walls' y given exactly (a Box face, centre +- half thickness, may
-    # differ from it by a rounding); the boxes still receive the reactions and
-    # the top one is moved by the engine.
+        total = 0.0
+        for d in data['disks']:  # a plain loop as in C++: Python >= 3.12's sum() is compensated
+            total += 2.0 * d[2]
+        d_mean = total / len(data['disks'])
+    # The walls' y and the width given exactly (a Box face, centre +- half
+    # thickness, and O.cell's size, a column norm, may differ from them by a
+    # rounding); the boxes still receive the reactions, the engine moves the top one.
     eng = CemcdEngine(label=label, dMean=d_mean or data['d_mean'], stressScale=data['stress_scale'],
-                      bottomWall=data['bottom'], topWall=data['top'], bottomWallId=ib, topWallId=it, **engine_kw)
+                      bottomWall=data['bottom'], topWall=data['top'], bottomWallId=ib, topWallId=it,
+                      periodicWidth=data['width'], **engine_kw)
     O.engines = [eng]
     O.dt = 1e-4
     eng.build()

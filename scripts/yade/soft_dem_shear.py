@@ -43,6 +43,13 @@ def cell(v):
     return str(v)
 
 
+def steps(n):
+    # O.step() in a loop: O.run(n, True) costs about 40 ms per call here (it
+    # starts the simulation thread and polls for its end), O.step() 3 us.
+    for _ in range(n):
+        O.step()
+
+
 class Rows:
     def __init__(self, path):
         self.columns = sd.SERIES_COLUMNS + sd.EXTRA_COLUMNS
@@ -79,7 +86,7 @@ def run(packing, out, cohesionless=False, sigma_star=0.02, gamma_max=0.3, rate=0
     calm = 0
     step0 = O.iter
     while True:
-        O.run(check_every, True)
+        steps(check_every)
         top = O.bodies[S.top_id]
         fy = O.forces.f(S.top_id)[1]
         ok = (S.rms_speed() <= speed_tol * v_ref and abs(top.state.vel[1]) <= speed_tol * v_ref
@@ -107,7 +114,7 @@ def run(packing, out, cohesionless=False, sigma_star=0.02, gamma_max=0.3, rate=0
     step0 = O.iter
     mean_ov = []
     while S.x_wall / (S.wall_y()[1] - S.wall_y()[0]) < gamma_max:
-        O.run(steps_per_row, True)
+        steps(steps_per_row)
         o = S.observe('shear', y0, scale)
         rows.add(o)
         mean_ov.append(o['mean_overlap_d'])

@@ -43,6 +43,12 @@ def report(name, method, value, expected):
         failures.append(f'{name} {method}')
 
 
+def steps(n):
+    # O.step() in a loop: O.run(n, True) costs ~40 ms per call (thread start, polling).
+    for _ in range(n):
+        O.step()
+
+
 def cd_scene(disks, material, **engine_kw):
     O.reset()
     mat = O.materials.append(CemcdMat(density=RHO, **material))
@@ -101,7 +107,7 @@ def dem_ramp(law, disks, walls, fixed, loaded, direction, expected, what, dampin
     while O.time < ramp_time:
         F = rate * O.time
         O.forces.setPermF(loaded, (F * direction[0], F * direction[1], 0.0))
-        O.run(chunk, True)
+        steps(chunk)
         if not any(I.isReal and S.is_bonded(I) for I in O.interactions):
             break
     return F, S
