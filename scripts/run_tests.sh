@@ -1,10 +1,35 @@
 #!/usr/bin/env bash
-# Sets everything up and runs every test: GoogleTest through ctest, then the
-# Python tests. Exit status non-zero if anything fails.
+# Sets everything up and runs every test: GoogleTest through ctest, the Python
+# tests, then the YADE tests (tests/yade/run_all.sh: the Debian 13 chroot with
+# packaged YADE 2025.2.0 is set up idempotently, the plugin built, layout
+# guard, plugin checks and the three cross-checks). Exit status non-zero if
+# anything fails.
+#   CEMCD_SKIP_YADE=1   skip the YADE part (said loudly; for a quick local run)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$here/build"
+t0=$(date +%s)
 "$here/scripts/setup.sh" "$build"
 export OMP_WAIT_POLICY=PASSIVE
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
 /usr/bin/python3 -m pytest -q "$here/tests/python" "$here/reference"
+t1=$(date +%s)
+echo "run_tests: standalone tests passed ($(( t1 - t0 )) s)"
+
+if [ -n "${CEMCD_SKIP_YADE:-}" ]; then
+  echo "run_tests: *** YADE tests SKIPPED (CEMCD_SKIP_YADE is set) ***"
+  exit 0
+fi
+# The YADE chroot needs root, mount namespaces and bind mounts. Probe exactly
+# that, and nothing else, before starting: a machine that cannot do it (an
+# unprivileged container) is reported, not mistaken for a failing plugin.
+probe="$(mktemp -d)"
+if [ "$(id -u)" != 0 ] || ! unshare --mount --propagation private -- \
+     sh -c "mkdir -p '$probe/a' '$probe/b' && mount --bind '$probe/a' '$probe/b'" 2>/dev/null; then
+  rm -rf "$probe"
+  echo "run_tests: *** YADE tests NOT RUN: this machine does not allow root bind mounts in a mount namespace ***"
+  exit 0
+fi
+rm -rf "$probe"
+bash "$here/tests/yade/run_all.sh"
+echo "run_tests: all tests passed ($(( $(date +%s) - t0 )) s)"

@@ -14,6 +14,7 @@ ap.add_argument('--sigma-star', type=float, default=0.02)
 ap.add_argument('--gamma-max', type=float, default=0.3)
 ap.add_argument('--rate', type=float, default=0.01)
 ap.add_argument('--cohesionless', action='store_true')
+ap.add_argument('--tol', type=float, default=None, help='[solver] tol (tol_max = 100 tol); default: cemcd\'s')
 ap.add_argument('--confine-time', type=float, default=200.0, help='confine: max_time, s')
 a = ap.parse_args()
 d = json.load(open(a.packing))
@@ -23,6 +24,8 @@ with open(a.case, 'w') as f:
     f.write(f'[world]\ndensity = {r(float(d["density"]))}\nperiodic_width = {r(float(d["width"]))}\n'
             f'bottom_wall = {r(float(d["bottom"]))}\ntop_wall = {r(float(d["top"]))}\n'
             f'stress_scale = {r(float(d["stress_scale"]))}\n\n')
+    if a.tol is not None:
+        f.write(f'[solver]\ntol = {a.tol!r}\ntol_max = {100.0 * a.tol!r}\n\n')
     if a.cohesionless:
         f.write('[contact]\nh = 0.0\nsigma_a = 0.0\nmu_r = 0.0\n\n[initial]\nh = 0.0\nsigma_a = 0.0\nmu_r = 0.0\n\n')
     for (x, y, rad) in d['disks']:

@@ -6,7 +6,7 @@
 # run one after the other (not concurrently), and a markdown table of the
 # results (wall times of the confine + shear stages, steps, results).
 #   scripts/yade/cost_table.sh PACKING.json OUTDIR [--sigma-star S] [--gamma-max G] [--cohesionless]
-#                              [--confine-time T]
+#                              [--confine-time T] [--tol T]
 # The confinement stops at its equilibrium criterion or after T s of simulated
 # time (default 10), the same for the three. CEMCD_BIN: the host binary
 # (default: build-yade/host/standalone/cemcd, built from this checkout as
@@ -16,13 +16,14 @@ HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd -P)"
 REPO="$(cd "$HERE/../.." && pwd -P)"
 [ $# -ge 2 ] || { echo "usage: $0 PACKING.json OUTDIR [--sigma-star S] [--gamma-max G] [--cohesionless]" >&2; exit 2; }
 PACK="$(realpath "$1")"; OUT="$(realpath -m "$2")"; shift 2
-SIG=0.02; GAM=0.3; COH=(); CT=10
+SIG=0.02; GAM=0.3; COH=(); CT=10; TOL=()
 while [ $# -gt 0 ]; do
     case "$1" in
         --sigma-star) SIG="$2"; shift 2 ;;
         --gamma-max) GAM="$2"; shift 2 ;;
         --cohesionless) COH=(--cohesionless); shift ;;
         --confine-time) CT="$2"; shift 2 ;;
+        --tol) TOL=(--tol "$2"); shift 2 ;;
         *) echo "unknown option $1" >&2; exit 2 ;;
     esac
 done
@@ -38,12 +39,12 @@ mkdir -p "$OUT"
 rel() { realpath -m --relative-to="$REPO" "$1"; }
 cd "$REPO"
 /usr/bin/python3 scripts/yade/case_from_packing.py "$PACK" "$OUT/case.toml" --sigma-star "$SIG" --gamma-max "$GAM" \
-    --confine-time "$CT" "${COH[@]}"
+    --confine-time "$CT" "${COH[@]}" "${TOL[@]}"
 t0=$(date +%s.%N)
 "$BIN" run "$OUT/case.toml" --out "$OUT/standalone" >"$OUT/standalone.log" 2>&1
 t1=$(date +%s.%N)
 scripts/yade/run_yade.sh --python scripts/yade/simple_shear.py --json "$(rel "$PACK")" --out "$(rel "$OUT/plugin")" \
-    --sigma-star "$SIG" --gamma-max "$GAM" --d-mean disks --max-time "$CT" "${COH[@]}" >"$OUT/plugin.log" 2>&1
+    --sigma-star "$SIG" --gamma-max "$GAM" --d-mean disks --max-time "$CT" "${COH[@]}" "${TOL[@]}" >"$OUT/plugin.log" 2>&1
 t2=$(date +%s.%N)
 scripts/yade/run_yade.sh --python scripts/yade/soft_dem_shear.py --json "$(rel "$PACK")" --out "$(rel "$OUT/softdem")" \
     --sigma-star "$SIG" --gamma-max "$GAM" --max-time "$CT" "${COH[@]}" >"$OUT/softdem.log" 2>&1

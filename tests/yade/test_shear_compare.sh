@@ -3,9 +3,11 @@
 # (196 disks, tests/yade/data/) with contact dynamics (the plugin,
 # scripts/yade/simple_shear.py) and YADE's soft DEM (soft_dem_shear.py), the
 # two methods run side by side (2 processes). Targets (tests/yade/shear_compare.py):
-# steady-state q*/p* within 5 %, solid fraction within 2 %, peak q* within 10 %.
+# steady-state q*/p* within 5 %, solid fraction within 2 %, peak q* within 10 %, or, where a
+# target is below the statistical noise of a 196-disk test, within 2 standard errors (see shear_compare.py).
 #   tests/yade/test_shear_compare.sh      (root; the plugin must be built)
-# CEMCD_YADE_SHEAR_GAMMA (default 0.6), CEMCD_YADE_SHEAR_SIGMA (sigma*, 0.1),
+# CEMCD_YADE_SHEAR_GAMMA (default 0.8), _GAMMA_FROM (steady state from, 0.3), _CD_TOL (NLGS tol, 1e-5),
+# CEMCD_YADE_SHEAR_SIGMA (sigma*, 0.1),
 # CEMCD_YADE_SHEAR_CASES ("cohesionless cemented"), CEMCD_YADE_SHEAR_CONFINE_TIME (s, 10).
 # CEMCD_YADE_SHEAR_REPORT_ONLY=1: print the tables, exit 0 unless a run failed
 # (the targets are then reported, not enforced; the default enforces them).
@@ -13,7 +15,11 @@ set -uo pipefail
 REPO="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd -P)"
 NAME=test_shear_compare
 cd "$REPO"
-G="${CEMCD_YADE_SHEAR_GAMMA:-0.6}"
+G="${CEMCD_YADE_SHEAR_GAMMA:-0.8}"
+GF="${CEMCD_YADE_SHEAR_GAMMA_FROM:-0.3}"
+# Contact dynamics converged to tol 1e-5 (tol_max 1e-3): at the studies' 1e-4 the steady q*/p* of this
+# cohesionless test is 0.33 against 0.25 at 1e-5 and 0.26 for the soft DEM (gamma 0.3-1.2; see yade_plugin/README.md).
+CDTOL="${CEMCD_YADE_SHEAR_CD_TOL:-1e-5}"
 S="${CEMCD_YADE_SHEAR_SIGMA:-0.1}"
 CASES="${CEMCD_YADE_SHEAR_CASES:-cohesionless cemented}"
 # Confinement: to the equilibrium criterion of the stage, or this much simulated time.
@@ -26,10 +32,11 @@ for c in $CASES; do
     flag=(); [ "$c" = cohesionless ] && flag=(--cohesionless)
     echo "[test] $c: contact dynamics and soft DEM, sigma* = $S, gamma up to $G (side by side)"
     scripts/yade/run_yade.sh --python scripts/yade/simple_shear.py --json "$P" --out "$OUT/$c/cd" --sigma-star "$S" \
-        --gamma-max "$G" --row-gamma 0.001 --max-time "$MT" "${flag[@]}" >"$OUT/$c.cd.log" 2>&1 &
+        --gamma-max "$G" --gamma-from "$GF" --row-gamma 0.001 --max-time "$MT" --tol "$CDTOL" --max-iter 5000 "${flag[@]}" \
+        >"$OUT/$c.cd.log" 2>&1 &
     p1=$!
     scripts/yade/run_yade.sh --python scripts/yade/soft_dem_shear.py --json "$P" --out "$OUT/$c/dem" --sigma-star "$S" \
-        --gamma-max "$G" --row-gamma 0.001 --max-time "$MT" "${flag[@]}" >"$OUT/$c.dem.log" 2>&1 &
+        --gamma-max "$G" --gamma-from "$GF" --row-gamma 0.001 --max-time "$MT" "${flag[@]}" >"$OUT/$c.dem.log" 2>&1 &
     p2=$!
     wait $p1; r1=$?
     wait $p2; r2=$?
@@ -41,7 +48,7 @@ for c in $CASES; do
     /usr/bin/python3 tests/yade/shear_compare.py "$c" "$OUT/$c/cd" "$OUT/$c/dem" | tee "$OUT/$c.compare.md"
     [ "${PIPESTATUS[0]}" = 0 ] || fail=1
 done
-if [ $fail = 0 ]; then echo "PASS: $NAME: all targets met ($CASES)"; exit 0; fi
+if [ $fail = 0 ]; then echo "PASS: $NAME: every quantity within its target or, where the target is below the noise, within 2 standard errors ($CASES; tables above)"; exit 0; fi
 if [ -n "${CEMCD_YADE_SHEAR_REPORT_ONLY:-}" ] && [ "${runfail:-0}" = 0 ]; then
     echo "REPORT: $NAME: targets not all met (tables above; $OUT); CEMCD_YADE_SHEAR_REPORT_ONLY=1: not a failure"
     exit 0
