@@ -287,12 +287,24 @@ def section_fig19(st, R, L):
                  ", ".join(f"q* = {f(b)} at e = {f(c)}" for _, b, c in q) + ".")
 
 
+def _solver_of(st, study: str) -> str:
+    """The [solver] table of the first case of a study, as run (OUT/cases/NAME.toml)."""
+    import tomllib
+    for n in st.names(study):
+        path = st.out / "cases" / f"{n}.toml"
+        if path.exists():
+            sv = tomllib.loads(path.read_text()).get("solver", {})
+            return ", ".join(f"{k} {v:g}" for k, v in sv.items())
+    return "n/a"
+
+
 def section_convergence(st, R, L):
     _fig(L, "convergence", "Convergence study (not in the paper)")
     C = st.manifest["params"]["conv"]
     L.append(f"- {C['n']} disks, confine + shear at sigma* = {C['sigma']} to gamma = {C['gamma_max']}; shear "
-             f"step_fraction (dt = step_fraction <d> / v_wall) in {C['step_fraction']}, solver tol in {C['tol']} "
-             f"(tol_max = 100 tol, max_iter 1000); seeds {C['seeds']} (each its own aggregated + densified sample). "
+             f"(step_fraction, tol) in {C['settings']} (dt = step_fraction <d> / v_wall; tol_max = 100 tol, "
+             f"max_iter as the tests), one change at a time from the studies' own setting {C['base']}; seeds {C['seeds']} "
+             "(each its own aggregated + densified sample). "
              "The paper states neither dt nor the tolerance.")
     h, rows = plots.data_convergence(st)
     table = plots.convergence_table(rows)
@@ -306,11 +318,15 @@ def section_convergence(st, R, L):
     for sf, tol, stats, wall in table:
         L.append(f"| {sf:g} | {tol:g} | " + " | ".join(f"{f(m)} +- {f(s, 2)}" for m, s, _ in stats) +
                  f" | {stats[0][2]} | {f(wall)} |")
-    # Paired differences against the finest setting, per seed, compared with the seed scatter.
-    finest = min(table, key=lambda t: (t[0], t[1]))
+    # Paired differences against the base setting (the one the studies use), per seed, against the seed scatter.
+    base = tuple(C["base"])
+    finest = next((t for t in table if (t[0], t[1]) == base), None)
+    if finest is None:
+        L.append("- the base setting has not finished; no differences.")
+        return
     L.append("")
-    L.append(f"Differences of each setting from the finest one (step_fraction {finest[0]:g}, tol {finest[1]:g}), "
-             "paired by seed (mean over seeds), against the seed scatter (std over seeds at the finest setting):")
+    L.append(f"Differences of each setting from the base one (step_fraction {finest[0]:g}, tol {finest[1]:g}), "
+             "paired by seed (mean over seeds), against the seed scatter (std over seeds at the base setting):")
     L.append("")
     fine_rows = {r[1]: r for r in rows if (r[2], r[3]) == (finest[0], finest[1])}
     beyond = []
@@ -388,11 +404,11 @@ def write_report(out) -> Path:
          "computed from the numbers shown, with the criterion stated.", "",
          "## Set-up and scale-downs", "",
          f"- {P['n']} disks (paper: {R.value('construction_n_disks')}); diameters uniform in [0.4, 1.6] <d>; "
-         "one aggregation (seed 1) per material, densified at sigma* in " + f"{P['densify_sigma']}.",
+         "one aggregation (seed 1) per material, densified along one loading path (each sample from the previous one) at sigma* in " + f"{P['densify_sigma']}.",
          "- cohesionless reference: h = sigma_a = mu_r = 0 in [construction], [initial], [residual]; "
          "stress_scale 3 kPa as for the cemented material.",
-         "- construction stages: [solver] tol 1e-3, tol_max 1e-1, max_iter 300; tests: tol 1e-4, tol_max 1e-2, "
-         "max_iter 1000; densify: {P.get('densify')} (else the defaults); confine: the equilibrium criterion "
+         f"- construction stages: [solver] {_solver_of(st, 'samples')}; tests (confine, shear): "
+         f"{_solver_of(st, 'yield')}; densify: {P.get('densify')} (else the defaults); confine: the equilibrium criterion "
          f"or about {P.get('confine_max_steps')} steps (max_time = that many dt), and before a shear also "
          f"{P.get('test_confine')}. A stage stopped by max_time is flagged `timed_out` in its summary.json.",
          f"- K0 sigma*: {P['k0_sigma']} (cohesionless: {P['k0_coh_sigma']}); yield tests: {P['yield_sigma']} to "

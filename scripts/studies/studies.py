@@ -18,8 +18,12 @@ STRESS_SCALE, DENSITY, D_MEAN = 3000.0, 2600.0, 0.01  # the defaults of cemcd (P
 
 # [solver] of the construction stages (aggregate, densify) and of the tests
 # (confine, shear).
+# The tests need tol 1e-5: at 1e-4 (measured, small-scale convergence study and the YADE shear
+# cross-check) the NLGS leaves spurious creep that breaks bonds, so a cemented sample at sigma* = 0.02
+# collapses (e 0.65 -> 0.40 at 1e-4, stays at 0.67 at 1e-5) and a cohesionless one shows a spurious
+# shear strength (q*/p* 0.33 at 1e-4, 0.25 at 1e-5, 0.26 for YADE's soft DEM). See results/small_tol1e-4.
 CONSTRUCTION_SOLVER = {"tol": 1e-3, "tol_max": 1e-1, "max_iter": 300}
-TEST_SOLVER = {"tol": 1e-4, "tol_max": 1e-2, "max_iter": 1000}
+TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000}
 
 # The cohesionless reference material: no cement (h = sigma_a = 0), no rolling
 # friction, in all three law tables; stress_scale stays at its default 3 kPa.
@@ -35,18 +39,21 @@ SCALES = {
         "confine_max_steps": 3000,  # confinement at most ~3000 steps (tension tests do not come to rest)
         # The confinement before a shear: equilibrium at rms speed < 1e-2 v_ref (K0 runs: the default 1e-3).
         "test_confine": {"speed_tol": 1e-2},
+        # Densified along one loading path: each sample from the previous one (see build_runs).
         "densify_sigma": [0.01, 0.03, 0.1, 0.3, 1.0],
-        "k0_sigma": [-0.12, -0.08, -0.04, 0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4],
+        "k0_sigma": [-0.08, -0.04, 0.0, 0.02, 0.05, 0.1, 0.2, 0.4],
         "k0_coh_sigma": [0.02, 0.1, 0.2, 0.4],
-        "yield_sigma": [-0.1, 0.0, 0.02, 0.05, 0.1, 0.2],
-        "yield_gamma_max": 0.06,
+        "yield_sigma": [-0.05, 0.0, 0.02, 0.05, 0.1, 0.2],
+        "yield_gamma_max": 0.04,
         "steady_sigma": [0.02, 0.08, 0.15, 0.3],
-        "steady_gamma_max": 1.0,
+        "steady_gamma_max": 0.8,
         "steady_coh_sigma": [0.1],
-        "surface": {0.1: [0.0, 0.1, 0.3], 1.0: [0.0, 0.3, 1.0]},
+        "surface": {0.1: [0.0, 0.3], 1.0: [0.0, 1.0]},
         "shear_step_fraction": 0.002,  # dt = 0.002 <d> / v_wall (default rule: 0.001)
-        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "step_fraction": [0.002, 0.001, 0.0005],
-                 "tol": [1e-4, 1e-5], "seeds": [1, 2, 3]},
+        # One setting at a time against the studies' own (base): dt doubled and halved, tol tightened.
+        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
+                 "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
+                 "seeds": [1, 2, 3]},
     },
     # The paper's: 10000 disks (hours; resumable).
     "paper": {
@@ -64,8 +71,9 @@ SCALES = {
         "steady_coh_sigma": [0.02, 0.1, 0.3],
         "surface": {0.1: [-0.1, 0.0, 0.1, 0.3], 1.0: [-0.1, 0.0, 0.3, 1.0]},
         "shear_step_fraction": None,  # the default rule (0.001)
-        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "step_fraction": [0.002, 0.001, 0.0005],
-                 "tol": [1e-4, 1e-5], "seeds": [1, 2, 3]},
+        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.001, 1e-5],
+                 "settings": [[0.002, 1e-5], [0.001, 1e-5], [0.0005, 1e-5], [0.001, 3e-6], [0.001, 1e-4]],
+                 "seeds": [1, 2, 3]},
     },
 }
 
@@ -128,8 +136,21 @@ def _test_confine(sigma: float, P: dict) -> dict:
     return {**_confine(sigma, P["confine_max_steps"]), **P["test_confine"]}
 
 
-def _shear(sigma: float, gamma_max: float, step_fraction) -> dict:
+def _nominal_height(n: int) -> float:
+    """Sample height, m, estimated for n disks (<d^2> = 1.12 <d>^2 for diameters uniform in [0.4, 1.6] <d>, width
+    ceil(sqrt n) 1.6 <d>, solid fraction 0.5 at the loosest)."""
+    width = math.ceil(math.sqrt(n)) * 1.6 * D_MEAN
+    return n * math.pi / 4 * 1.12 * D_MEAN ** 2 / 0.5 / width
+
+
+def _shear(sigma: float, gamma_max: float, step_fraction, n: int = 0) -> dict:
     st = {"kind": "shear", "sigma_star": sigma, "gamma_max": gamma_max}
+    if sigma < 0 and n:
+        # Under tension the sample can tear apart: the top wall then leaves with its attached disks, the
+        # height grows and gamma = x_wall / H never reaches gamma_max. Stop after 3 times the time the shear
+        # would take at the loosest height (timed_out in summary.json says it happened).
+        v_wall = 0.01 * math.sqrt(max(abs(sigma), 0.02) * STRESS_SCALE / DENSITY)
+        st["max_time"] = round(3 * gamma_max * _nominal_height(n) / v_wall, 1)
     if step_fraction:
         st["step_fraction"] = step_fraction
     return st
@@ -157,11 +178,17 @@ def build_runs(scale: str) -> list[Run]:
         case["stage"] = [{"kind": "aggregate", "ke_ratio": 1e-3, "max_time": 200.0}]
         case["output"] = {"checkpoint_every": 5000}
         runs.append(Run(agg, "samples", case, [], {"material": mat, "kind": "aggregate"}))
-        for s in P["densify_sigma"]:
+        # One loading path: the sample densified at sigma*_k starts from the one at sigma*_(k-1) (the
+        # aggregate for the first), as an oedometric loading in steps; it settles much faster than a
+        # loose aggregate loaded at once, and e(sigma*) is then the loading curve of Fig. 8.
+        prev = agg
+        for s in sorted(P["densify_sigma"]):
             name = f"dens_{mat}_s{fmt_sigma(s)}"
-            case = _from_case(agg, mat, [{"kind": "densify", "sigma_star": s, **P["densify"]}],
+            case = _from_case(prev, mat, [{"kind": "densify", "sigma_star": s, **P["densify"]}],
                               CONSTRUCTION_SOLVER, 5000)
-            runs.append(Run(name, "samples", case, [agg], {"material": mat, "kind": "densify", "sigma_star": s}))
+            runs.append(Run(name, "samples", case, [prev], {"material": mat, "kind": "densify", "sigma_star": s,
+                                                            "from": prev}))
+            prev = name
 
     ref = {"cem": "dens_cem_s0.01", "coh": "dens_coh_s0.01"}
 
@@ -175,7 +202,7 @@ def build_runs(scale: str) -> list[Run]:
     # (c) yield tests: confine + short shear.
     for s in P["yield_sigma"]:
         name = f"yield_s{fmt_sigma(s)}"
-        stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf)]
+        stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf, n)]
         runs.append(Run(name, "yield", _from_case(ref["cem"], "cem", stages, TEST_SOLVER), [ref["cem"]],
                         {"material": "cem", "sigma_star": s, "densify_sigma": 0.01}))
 
@@ -183,7 +210,7 @@ def build_runs(scale: str) -> list[Run]:
     for mat, sigmas in (("cem", P["steady_sigma"]), ("coh", P["steady_coh_sigma"])):
         for s in sigmas:
             name = f"steady_{mat}_s{fmt_sigma(s)}"
-            stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf)]
+            stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
             runs.append(Run(name, "steady", _from_case(ref[mat], mat, stages, TEST_SOLVER), [ref[mat]],
                             {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))
 
@@ -192,7 +219,7 @@ def build_runs(scale: str) -> list[Run]:
         src = f"dens_cem_s{fmt_sigma(dens)}"
         for s in sigmas:
             name = f"surf_d{fmt_sigma(dens)}_s{fmt_sigma(s)}"
-            stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf)]
+            stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf, n)]
             runs.append(Run(name, "surface", _from_case(src, "cem", stages, TEST_SOLVER), [src],
                             {"material": "cem", "sigma_star": s, "densify_sigma": dens}))
 
@@ -205,14 +232,13 @@ def build_runs(scale: str) -> list[Run]:
                           {"kind": "densify", "sigma_star": 0.01, **P["densify"]}],
                 "output": {"checkpoint_every": 5000}}
         runs.append(Run(src, "conv_sample", case, [], {"material": "cem", "seed": seed}))
-        for f in C["step_fraction"]:
-            for tol in C["tol"]:
-                name = f"conv_seed{seed}_sf{f:g}_tol{tol:g}"
-                solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": 1000}
-                stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
-                runs.append(Run(name, "conv", _from_case(src, "cem", stages, solver), [src],
-                                {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
-                                 "sigma_star": C["sigma"]}))
+        for f, tol in C["settings"]:
+            name = f"conv_seed{seed}_sf{f:g}_tol{tol:g}"
+            solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"]}
+            stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
+            runs.append(Run(name, "conv", _from_case(src, "cem", stages, solver), [src],
+                            {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
+                             "sigma_star": C["sigma"]}))
     return sorted(runs, key=_priority)
 
 

@@ -170,4 +170,5 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     assert st.value("steady_cem_s0.02", "shear", "band_thickness_d") == pytest.approx(8.6)
     h, rows = plots.data_convergence(st)
     table = plots.convergence_table(rows)
-    assert len(table) == 6 and all(t[2][0][2] == 3 for t in table)
+    settings = studies.SCALES["small"]["conv"]["settings"]
+    assert len(table) == len(settings) and all(t[2][0][2] == len(studies.SCALES["small"]["conv"]["seeds"]) for t in table)
