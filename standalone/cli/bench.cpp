@@ -16,6 +16,8 @@
 #include <random>
 #include <string>
 
+#include <time.h>
+
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
@@ -64,6 +66,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// CPU time of this process, s: on a shared machine the wall time also counts
+// the time slices of other processes on the same core; this does not.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 long peak_rss_bytes() {
   std::ifstream f("/proc/self/status");
   std::string line;
@@ -93,15 +103,20 @@ int run_bench(const BenchOptions& o) {
   // Whole steps: detection + solve (to tolerance) + integration + bonds.
   long iterations = 0;
   t0 = std::chrono::steady_clock::now();
+  double c0 = cpu_seconds();
   for (int k = 0; k < o.steps; ++k) iterations += world.step().iterations;
   const double step_s = seconds_since(t0) / o.steps;
+  const double step_cpu_s = (cpu_seconds() - c0) / o.steps;
 
   // The kernel: NLGS sweeps over the prepared constraint arrays.
   const int sweeps = o.sweeps > 0 ? o.sweeps : 100;
   t0 = std::chrono::steady_clock::now();
+  c0 = cpu_seconds();
   const std::int64_t updates = world.benchmark_sweeps(sweeps);
   const double sweep_s = seconds_since(t0);
+  const double sweep_cpu_s = cpu_seconds() - c0;
   const double ns_per_update = updates > 0 ? 1e9 * sweep_s / static_cast<double>(updates) : 0.0;
+  const double cpu_ns_per_update = updates > 0 ? 1e9 * sweep_cpu_s / static_cast<double>(updates) : 0.0;
 
   const ContactCounts cc = count_contacts(world);
   const int constraints = world.last_report().n_constraints;
@@ -113,9 +128,11 @@ int run_bench(const BenchOptions& o) {
   j["bonded"] = cc.bonded;
   j["sweeps"] = sweeps;
   j["ns_per_contact_update"] = ns_per_update;
+  j["cpu_ns_per_contact_update"] = cpu_ns_per_update;
   j["seconds"] = sweep_s;
   j["steps"] = o.steps;
   j["ms_per_step"] = 1e3 * step_s;
+  j["cpu_ms_per_step"] = 1e3 * step_cpu_s;
   j["iterations_per_step"] = static_cast<double>(iterations) / o.steps;
   j["ns_per_contact_update_in_steps"] =
       iterations > 0 ? 1e9 * step_s * o.steps / (static_cast<double>(iterations) * constraints) : 0.0;

@@ -34,7 +34,7 @@ static_assert(sizeof(SolverSettings) == 56);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
-static_assert(sizeof(Contact) == 72);
+static_assert(sizeof(Contact) == 64);
 static_assert(sizeof(Counters) == 64);
 static_assert(sizeof(StageProgress) == 144);
 static_assert(sizeof(ProtocolState) == 16);
@@ -64,8 +64,8 @@ template <class A> void fields(A& a, Disks& d) {
   a(d.id); a(d.x); a(d.y); a(d.theta); a(d.r); a(d.flags); a(d.solver); a(d.loads);
 }
 template <class A> void fields(A& a, Contact& c) {
-  a(c.i); a(c.j); a(c.shift); a(c.bonded); a(c.anchor); a(c.opened); a(c.pad); a(c.point_b); a(c.ref_a);
-  a(c.gap0); a(c.creep_t); a(c.creep_r); a(c.pad2); a(c.impulse);
+  a(c.i); a(c.j); a(c.shift); a(c.bonded); a(c.anchor); a(c.gap0); a(c.impulse); a(c.point_b); a(c.ref_a);
+  a(c.creep_t); a(c.creep_r);
 }
 template <class A> void fields(A& a, Counters& c) {
   a(c.step); a(c.time); a(c.drift); a(c.rebuilds); a(c.bonds_formed); a(c.bonds_broken);

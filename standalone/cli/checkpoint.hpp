@@ -22,7 +22,7 @@
 
 namespace cemcd::cli {
 
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct Checkpoint {
   std::uint64_t case_hash = 0;  // case_hash() of the resolved case

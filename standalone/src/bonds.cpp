@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "geometry.hpp"
+#include "nlgs.hpp"
 
 namespace cemcd::detail {
 namespace {
@@ -40,7 +41,6 @@ void anchor_bond(const WorldState& s, Contact& c) {
   c.gap0 = static_cast<float>(std::max(g.gap, 0.0));
   c.creep_t = 0.0f;
   c.creep_r = 0.0f;
-  c.opened = 0;
   const Frame& fa = c.anchor ? fj : fi;
   const Frame& fb = c.anchor ? fi : fj;
   // B's material point at the contact: on B's surface, facing A.
@@ -72,14 +72,16 @@ double bond_displacement(const WorldState& s, const Contact& c) {
   return std::hypot(now.x - c.ref_a[0], now.y - c.ref_a[1]);
 }
 
-int break_bonds(WorldState& s) {
+int break_bonds(WorldState& s, const std::vector<Constraint>* cs) {
   int broken = 0;
-  for (Contact& c : s.contacts) {
+  const SolveLaws laws = solve_laws(s);
+  const bool have_cs = cs && cs->size() == s.contacts.size();
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    Contact& c = s.contacts[k];
     if (!c.bonded) continue;
-    if (c.opened) {
+    if (have_cs && opened_at_full_tension(c, (*cs)[k], laws)) {
       // Opened at full tension this step: the bond now holds the new gap.
       c.gap0 = static_cast<float>(std::max(pair_geometry(s, c).gap, 0.0));
-      c.opened = 0;
     }
     const double l = c.j < 0 ? 2.0 * s.disks.r[c.i] : s.disks.r[c.i] + s.disks.r[c.j];
     if (bond_displacement(s, c) > s.kinetics.omega * l) {

@@ -2,7 +2,10 @@
 // once the bonded material point leaves the zone Omega fixed to the anchor.
 #pragma once
 
+#include <vector>
+
 #include "cemcd/state.hpp"
+#include "constraints.hpp"
 
 namespace cemcd::detail {
 
@@ -14,7 +17,9 @@ void anchor_bond(const WorldState& s, Contact& c);
 double bond_displacement(const WorldState& s, const Contact& c);
 
 // Break every bond whose point has left Omega * l. Returns the number broken.
-int break_bonds(WorldState& s);
+// First, a bond that opened at full tension during the step (known from the
+// step's constraints, if given) takes its new gap as the one it holds.
+int break_bonds(WorldState& s, const std::vector<Constraint>* step_constraints = nullptr);
 
 // Bond every unbonded contact with gap < delta_c * l (re-anchor bonded ones
 // too when reanchor is set). Returns the number of new bonds.

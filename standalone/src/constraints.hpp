@@ -19,25 +19,36 @@
 
 namespace cemcd::detail {
 
-// 128 bytes. The lever arms come with the bodies (SolverBody::r). The inverse
-// of the sticking block is precomputed in single precision: it only has to be
-// a good preconditioner, since the accepted impulses satisfy u' = 0 exactly at
-// the fixed point whatever its rounding (and every slide/roll case is solved
-// on the exact block). Thresholds and the gap bias stay double: in single
-// precision they would break exact sticking and exact touching.
-struct Constraint {
-  std::int32_t a = 0, b = 0;  // solver body indices (disks, then bottom wall, top wall)
-  std::int32_t contact = 0;   // index of the persistent contact (for storing impulses)
-  float k[6] = {0, 0, 0, 0, 0, 0};  // inverse sticking block: nn, nt, nr, tt, tr, rr
-  std::int32_t pad = 0;
+// 64 bytes, one cache line: the scratch the NLGS needs beside contact k of
+// WorldState::contacts (same index), rebuilt by prepare() every step. The
+// accumulated impulses are not here: the sweep updates Contact::impulse in
+// place. What is cheap to derive is not stored either: the friction
+// coefficients and the tensile threshold come from the contact's law (its
+// bonded flag) and l, the creep biases from Contact::creep_t / creep_r.
+//
+// The inverse of the sticking block is precomputed in single precision: it
+// only has to be a good preconditioner, since the accepted impulses satisfy
+// u' = 0 exactly at the fixed point whatever its rounding (and every
+// slide/roll case is solved on the exact block). Normals, thresholds and the
+// gap bias stay double: in single precision they would break exact
+// sticking, exact touching and the conservation of angular momentum.
+struct alignas(64) Constraint {
   double nx = 0.0, ny = 0.0;  // unit normal i -> j
-  double mu = 0.0;            // sliding friction coefficient
-  double mur = 0.0;           // rolling threshold length mu_r * l, m (0: no rolling resistance)
   double bias = 0.0;          // added to u_n: gap/dt unbonded (predicted gap), (gap - gap0)/dt bonded, m/s
-  double bias_t = 0.0;        // added to u_t: creep_t/dt (bonded), m/s
-  double bias_r = 0.0;        // added to w_r: creep_r/dt (bonded), rad/s
-  double fa = 0.0;            // tensile impulse threshold f_a dt (0 unless bonded), N s/m
-  double p[3] = {0.0, 0.0, 0.0};  // accumulated impulses (n, t, r)
+  double l = 0.0;             // mean diameter (wall: the disk's diameter), m: mu_r l, f_a = h l sigma_a
+  float k[6] = {0, 0, 0, 0, 0, 0};  // inverse sticking block: nn, nt, nr, tt, tr, rr
+  std::int32_t a = -1, b = -1;      // solver body indices (disks, then bottom wall, top wall); a < 0: not in the solve
+};
+static_assert(sizeof(Constraint) == 64, "Constraint: one cache line");
+
+// What the sweep derives per contact from the laws and the step (shared by
+// prepare, sweep, check and store so that every pass computes the same bits).
+struct SolveLaws {
+  double mu_s[2] = {0.0, 0.0};     // by Contact::bonded
+  double mu_r[2] = {0.0, 0.0};
+  double h = 0.0, sigma_a = 0.0;   // bonded law's tensile threshold h l sigma_a
+  double dt = 0.0;                 // s
+  double beta = 0.0;               // creep correction fraction
 };
 
 // Contact status after a local solve (LMGC90-style counts).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "geometry.hpp"
 
@@ -161,25 +162,25 @@ void rebuild_contacts(WorldState& s) {
   const Disks& d = s.disks;
   const std::int32_t n = static_cast<std::int32_t>(d.size());
 
-  std::vector<Contact> fresh;
+  // Candidate pairs as bare keys (12 bytes each): the contacts themselves
+  // (64 bytes) are built once, in the merge, into a list sized exactly.
+  struct Key {
+    std::int32_t i, j, shift;
+  };
+  auto key_lt = [](const Key& a, const Key& b) {
+    if (a.i != b.i) return a.i < b.i;
+    if (a.j != b.j) return a.j < b.j;
+    return a.shift < b.shift;
+  };
+  std::vector<Key> fresh;
   fresh.reserve(s.contacts.size() + d.size() / 4 + 16);
-  std::vector<Contact> mine;
+  std::vector<Key> mine;
   int cxs[3];
   for (std::int32_t i = 0; i < n; ++i) {
     mine.clear();
     const double xi = d.x[i], yi = d.y[i], ri = d.r[i];
-    if (s.bottom.present && (yi - ri) - s.bottom.y < margin) {
-      Contact c;
-      c.i = i;
-      c.j = kBottomWall;
-      mine.push_back(c);
-    }
-    if (s.top.present && s.top.y - (yi + ri) < margin) {
-      Contact c;
-      c.i = i;
-      c.j = kTopWall;
-      mine.push_back(c);
-    }
+    if (s.bottom.present && (yi - ri) - s.bottom.y < margin) mine.push_back(Key{i, kBottomWall, 0});
+    if (s.top.present && s.top.y - (yi + ri) < margin) mine.push_back(Key{i, kTopWall, 0});
     const int cell = g.cell[i];
     const int cx = cell % g.nx, cy = cell / g.nx;
     int ncx = 0;
@@ -205,43 +206,62 @@ void rebuild_contacts(WorldState& s) {
           double dx = d.x[j] - xi;
           std::int32_t shift = 0;
           if (s.periodic) {
-            shift = -static_cast<std::int32_t>(std::lround(dx / s.width));
+            const long image = -std::lround(dx / s.width);
+            if (image < -32767 || image > 32767)
+              throw std::overflow_error("cemcd: periodic image of a contact beyond 32767 widths");
+            shift = static_cast<std::int32_t>(image);
             dx += shift * s.width;
           }
           const double dy = d.y[j] - yi;
           const double reach = ri + d.r[j] + margin;
-          if (dx * dx + dy * dy < reach * reach) {
-            Contact ct;
-            ct.i = i;
-            ct.j = j;
-            ct.shift = shift;
-            mine.push_back(ct);
-          }
+          if (dx * dx + dy * dy < reach * reach) mine.push_back(Key{i, j, shift});
         }
       }
     }
-    std::sort(mine.begin(), mine.end(), key_less);
+    std::sort(mine.begin(), mine.end(), key_lt);
     fresh.insert(fresh.end(), mine.begin(), mine.end());
   }
 
   // Merge: fresh pairs take the state of the old contact with the same key;
-  // old bonded contacts that fell out of range stay.
-  std::vector<Contact> merged;
-  merged.reserve(fresh.size() + 16);
-  std::size_t a = 0, b = 0;
+  // old bonded contacts that fell out of range stay. Counted first, so that
+  // the new list is allocated once, to size.
   const auto& old = s.contacts;
-  while (a < fresh.size() || b < old.size()) {
-    if (b == old.size() || (a < fresh.size() && key_less(fresh[a], old[b]))) {
-      merged.push_back(fresh[a++]);
-    } else if (a == fresh.size() || key_less(old[b], fresh[a])) {
-      if (old[b].bonded) merged.push_back(old[b]);
-      ++b;
-    } else {
-      merged.push_back(old[b]);
-      ++a;
-      ++b;
+  auto cmp = [](const Key& a, const Contact& b) {  // -1: a < b, 0: same key, 1: a > b
+    if (a.i != b.i) return a.i < b.i ? -1 : 1;
+    if (a.j != b.j) return a.j < b.j ? -1 : 1;
+    if (a.shift != b.shift) return a.shift < b.shift ? -1 : 1;
+    return 0;
+  };
+  auto merge = [&](auto&& emit_fresh, auto&& emit_old) {
+    std::size_t a = 0, b = 0;
+    while (a < fresh.size() || b < old.size()) {
+      const int c = a == fresh.size() ? 1 : b == old.size() ? -1 : cmp(fresh[a], old[b]);
+      if (c < 0) {
+        emit_fresh(fresh[a++]);
+      } else if (c > 0) {
+        if (old[b].bonded) emit_old(old[b]);
+        ++b;
+      } else {
+        emit_old(old[b]);
+        ++a;
+        ++b;
+      }
     }
-  }
+  };
+  std::size_t count = 0;
+  merge([&](const Key&) { ++count; }, [&](const Contact&) { ++count; });
+  std::vector<Contact> merged;
+  merged.reserve(count);
+  merge(
+      [&](const Key& k) {
+        Contact c;
+        c.i = k.i;
+        c.j = k.j;
+        c.shift = static_cast<std::int16_t>(k.shift);
+        merged.push_back(c);
+      },
+      [&](const Contact& c) { merged.push_back(c); });
+  fresh = std::vector<Key>();
   s.contacts.swap(merged);
   s.counters.drift = 0.0;
   ++s.counters.rebuilds;

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "contact_law.hpp"
 #include "geometry.hpp"
@@ -9,34 +14,73 @@
 namespace cemcd::detail {
 namespace {
 
-// Contacts are sorted by their first disk, so neighbours in the list share a
-// body. Visiting them in kStride interleaved runs keeps successive updates on
-// different bodies (no store-to-load stall) while staying cache-friendly.
-constexpr std::size_t kStride = 4;
+// Visit the contacts in the interleaved order (see nlgs.hpp); f(k).
+template <class F>
+inline void for_each_in_order(std::size_t nc, F&& f) {
+  const std::size_t run = (nc + kStride - 1) / kStride;
+  for (std::size_t k = 0; k < run; ++k) {
+    for (std::size_t r = 0; r < kStride; ++r) {
+      const std::size_t idx = r * run + k;
+      if (idx < nc) f(idx);
+    }
+  }
+}
+
+// Per-contact values derived from the law (by the bonded flag), l and the
+// creep fields: the same bits as when they were stored.
+struct Derived {
+  double mu, mur, fa, bias_t, bias_r;
+};
+
+inline Derived derive(const Contact& ct, const Constraint& c, const SolveLaws& L) {
+  const int b = ct.bonded != 0;
+  Derived d;
+  d.mu = L.mu_s[b];
+  d.mur = L.mu_r[b] * c.l;
+  if (b) {
+    d.fa = L.h * c.l * L.sigma_a * L.dt;
+    // beta creep / dt for (t, r): one packed division (the same IEEE result per lane).
+#if defined(__SSE2__)
+    const __m128d creep = _mm_cvtps_pd(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(&ct.creep_t))));
+    const __m128d bias = _mm_div_pd(_mm_mul_pd(_mm_set1_pd(L.beta), creep), _mm_set1_pd(L.dt));
+    d.bias_t = _mm_cvtsd_f64(bias);
+    d.bias_r = _mm_cvtsd_f64(_mm_unpackhi_pd(bias, bias));
+#else
+    d.bias_t = L.beta * ct.creep_t / L.dt;
+    d.bias_r = L.beta * ct.creep_r / L.dt;
+#endif
+  } else {
+    d.fa = d.bias_t = d.bias_r = 0.0;
+  }
+  return d;
+}
 
 struct LocalVelocity {
   double un, ut, wr;
 };
 
-inline LocalVelocity local_velocity(const Constraint& c, const SolverBody& A, const SolverBody& B) {
+inline LocalVelocity local_velocity(const Constraint& c, const Derived& d, const SolverBody& A,
+                                    const SolverBody& B) {
   const double dvx = B.vx - A.vx, dvy = B.vy - A.vy;
-  return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * B.r - A.w * A.r + c.bias_t,
-          A.w - B.w + c.bias_r};
+  return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * B.r - A.w * A.r + d.bias_t,
+          A.w - B.w + d.bias_r};
 }
 
-// The exact local solution for the current velocities, into p_new.
-inline Status local_solve(const Constraint& c, const SolverBody& A, const SolverBody& B,
-                          double p_new[3]) {
-  const LocalVelocity u = local_velocity(c, A, B);
-  // Sticking trial with the precomputed inverse: u' = 0.
-  const float* k = c.k;
-  p_new[0] = c.p[0] - (k[0] * u.un + k[1] * u.ut + k[2] * u.wr);
-  p_new[1] = c.p[1] - (k[1] * u.un + k[3] * u.ut + k[4] * u.wr);
-  p_new[2] = c.p[2] - (k[2] * u.un + k[4] * u.ut + k[5] * u.wr);
-  const double S = p_new[0] + c.fa;
-  if (S >= 0.0 && std::abs(p_new[1]) <= c.mu * S && std::abs(p_new[2]) <= c.mur * S) {
-    return Status::Stick;
-  }
+struct Solution {
+  double p[3];
+  Status status;
+};
+
+// Everything but a sticking contact: open, or the exact case analysis.
+// Out of line, recomputing what it needs, so that the sticking path keeps
+// everything in registers.
+__attribute__((noinline)) Solution solve_rest(const Constraint& c, const Contact& t, const SolveLaws& L,
+                                              const SolverBody& A, const SolverBody& B, double pn_trial) {
+  const Derived d = derive(t, c, L);
+  const double* P = t.impulse;
+  const LocalVelocity u = local_velocity(c, d, A, B);
+  const double S = pn_trial + d.fa;
+  Solution out;
   if (S < 0.0) {
     // Likely open (a gap that stays open, or a bond at full tension): with
     // P = (-f_a dt, 0, 0) the normal velocity at the end of the step is
@@ -45,24 +89,47 @@ inline Status local_solve(const Constraint& c, const SolverBody& A, const Solver
     const double mx = A.imx + B.imx, my = A.imy + B.imy;
     const double wnn = mx * c.nx * c.nx + my * c.ny * c.ny;
     const double wnt = mx * c.nx * tx + my * c.ny * ty;
-    if (u.un - wnn * (c.p[0] + c.fa) - wnt * c.p[1] >= 0.0) {
-      p_new[0] = -c.fa;
-      p_new[1] = 0.0;
-      p_new[2] = 0.0;
-      return Status::Open;
+    if (u.un - wnn * (P[0] + d.fa) - wnt * P[1] >= 0.0) {
+      out.p[0] = -d.fa;
+      out.p[1] = 0.0;
+      out.p[2] = 0.0;
+      out.status = Status::Open;
+      return out;
     }
   }
   // Otherwise the exact case analysis on the exact block.
-  const bool rolling = c.mur > 0.0;
+  const bool rolling = d.mur > 0.0;
   const LocalW W = delassus(A, B, c.nx, c.ny, A.r, B.r);
-  const double q[3] = {u.un - (W.nn * c.p[0] + W.nt * c.p[1]),
-                       u.ut - (W.nt * c.p[0] + W.tt * c.p[1] + W.tr * c.p[2]),
-                       u.wr - (W.tr * c.p[1] + W.rr * c.p[2])};
-  return solve_local_exact(W, q, c.fa, c.mu, c.mur, rolling, p_new);
+  const double q[3] = {u.un - (W.nn * P[0] + W.nt * P[1]),
+                       u.ut - (W.nt * P[0] + W.tt * P[1] + W.tr * P[2]),
+                       u.wr - (W.tr * P[1] + W.rr * P[2])};
+  // The trial impulse is solve_local_exact's in/out argument (its value is not read).
+  const float* k = c.k;
+  out.p[0] = P[0] - (k[0] * u.un + k[1] * u.ut + k[2] * u.wr);
+  out.p[1] = P[1] - (k[1] * u.un + k[3] * u.ut + k[4] * u.wr);
+  out.p[2] = P[2] - (k[2] * u.un + k[4] * u.ut + k[5] * u.wr);
+  out.status = solve_local_exact(W, q, d.fa, d.mu, d.mur, rolling, out.p);
+  return out;
 }
 
-inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBody& A,
-                  SolverBody& B) {
+// The exact local solution for the current velocities.
+inline Solution local_solve(const Constraint& c, const Contact& t, const Derived& d, const SolveLaws& L,
+                            const SolverBody& A, const SolverBody& B) {
+  const double* P = t.impulse;
+  const LocalVelocity u = local_velocity(c, d, A, B);
+  // Sticking trial with the precomputed inverse: u' = 0.
+  const float* k = c.k;
+  const double p0 = P[0] - (k[0] * u.un + k[1] * u.ut + k[2] * u.wr);
+  const double p1 = P[1] - (k[1] * u.un + k[3] * u.ut + k[4] * u.wr);
+  const double p2 = P[2] - (k[2] * u.un + k[4] * u.ut + k[5] * u.wr);
+  const double S = p0 + d.fa;
+  if (__builtin_expect(S >= 0.0 && std::abs(p1) <= d.mu * S && std::abs(p2) <= d.mur * S, 1)) {
+    return Solution{{p0, p1, p2}, Status::Stick};
+  }
+  return solve_rest(c, t, L, A, B, p0);
+}
+
+inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBody& A, SolverBody& B) {
   const double ix = dn * c.nx - dt * c.ny;  // impulse on b: dn n + dt t
   const double iy = dn * c.ny + dt * c.nx;
   A.vx -= A.imx * ix;
@@ -75,103 +142,135 @@ inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBo
 
 }  // namespace
 
-void prepare(const WorldState& s, std::vector<Constraint>& out) {
+SolveLaws solve_laws(const WorldState& s) {
+  SolveLaws L;
+  L.mu_s[0] = s.unbonded_law.mu_s;
+  L.mu_s[1] = s.bonded_law.mu_s;
+  L.mu_r[0] = s.unbonded_law.mu_r;
+  L.mu_r[1] = s.bonded_law.mu_r;
+  L.h = s.bonded_law.h;
+  L.sigma_a = s.bonded_law.sigma_a;
+  L.dt = s.solver.dt;
+  L.beta = s.solver.creep_correction;
+  return L;
+}
+
+void prepare(WorldState& s, std::vector<Constraint>& out) {
   const Disks& d = s.disks;
   const double dt = s.solver.dt;
   const std::size_t nc = s.contacts.size();
-  out.clear();
-  out.reserve(nc);
-  const std::size_t run = (nc + kStride - 1) / kStride;
-  for (std::size_t k = 0; k < run; ++k) {
-    for (std::size_t r = 0; r < kStride; ++r) {
-      const std::size_t idx = r * run + k;
-      if (idx >= nc) continue;
-      const Contact& ct = s.contacts[idx];
-      const std::int32_t a = solver_index(d, ct.i);
-      const std::int32_t b = ct.j < 0 ? wall_solver_index(d, ct.j) : solver_index(d, ct.j);
-      if (a == b) continue;  // both parts of one rigid body (disks attached to a wall)
-      const SolverBody& A = d.solver[a];
-      const SolverBody& B = d.solver[b];
-      if (A.imx + A.imy + A.iI + B.imx + B.imy + B.iI == 0.0) continue;  // nothing can move
-      const PairGeometry g = pair_geometry(s, ct);
-      const ContactLaw& law = ct.bonded ? s.bonded_law : s.unbonded_law;
-      Constraint c;
-      c.a = a;
-      c.b = b;
-      c.contact = static_cast<std::int32_t>(idx);
-      c.nx = g.nx;
-      c.ny = g.ny;
-      c.fa = ct.bonded ? law.tensile_threshold(g.l) * dt : 0.0;
-      c.mu = law.mu_s;
-      c.mur = law.mu_r * g.l;
-      // Unbonded: predicted gap (apart at the end of the step => no force).
-      // Bonded: the cement holds its gap, slip and rotation: the creep of the
-      // previous steps (NLGS round-off) is steered back within one step.
-      if (ct.bonded) {
-        // Overlaps are always removed in full; the creep by the fraction beta.
-        const double beta = s.solver.creep_correction;
-        c.bias = (beta * (g.gap - ct.gap0) + (1.0 - beta) * std::min(g.gap, 0.0)) / dt;
-        c.bias_t = beta * ct.creep_t / dt;
-        c.bias_r = beta * ct.creep_r / dt;
-      } else {
-        c.bias = g.gap / dt;
-      }
-      invert_block(delassus(A, B, c.nx, c.ny, A.r, B.r), c.mur > 0.0, c.k);
-      c.p[0] = ct.impulse[0];
-      c.p[1] = ct.impulse[1];
-      c.p[2] = c.mur > 0.0 ? ct.impulse[2] : 0.0;
-      out.push_back(c);
+  // Scratch sized to the contacts: reallocated (exactly) only when it is too
+  // small or much too large, so its capacity stays within a few % of need.
+  if (out.capacity() < nc || out.capacity() > nc + nc / 8 + 64) {
+    std::vector<Constraint> fresh;
+    fresh.reserve(nc + nc / 32);
+    out.swap(fresh);
+  }
+  out.resize(nc);
+  for (std::size_t idx = 0; idx < nc; ++idx) {
+    Contact& ct = s.contacts[idx];
+    Constraint& c = out[idx];
+    const std::int32_t a = solver_index(d, ct.i);
+    const std::int32_t b = ct.j < 0 ? wall_solver_index(d, ct.j) : solver_index(d, ct.j);
+    const SolverBody& A = d.solver[a];
+    const SolverBody& B = d.solver[b];
+    if (a == b ||  // both parts of one rigid body (disks attached to a wall)
+        A.imx + A.imy + A.iI + B.imx + B.imy + B.iI == 0.0) {  // nothing can move
+      c = Constraint{};
+      ct.impulse[0] = ct.impulse[1] = ct.impulse[2] = 0.0;  // contacts outside the solve carry none
+      continue;
     }
+    const PairGeometry g = pair_geometry(s, ct);
+    const ContactLaw& law = ct.bonded ? s.bonded_law : s.unbonded_law;
+    c.a = a;
+    c.b = b;
+    c.nx = g.nx;
+    c.ny = g.ny;
+    c.l = g.l;
+    const double mur = law.mu_r * g.l;
+    // Unbonded: predicted gap (apart at the end of the step => no force).
+    // Bonded: the cement holds its gap, slip and rotation: the creep of the
+    // previous steps (NLGS round-off) is steered back within one step.
+    if (ct.bonded) {
+      // Overlaps are always removed in full; the creep by the fraction beta.
+      const double beta = s.solver.creep_correction;
+      c.bias = (beta * (g.gap - ct.gap0) + (1.0 - beta) * std::min(g.gap, 0.0)) / dt;
+    } else {
+      c.bias = g.gap / dt;
+    }
+    invert_block(delassus(A, B, c.nx, c.ny, A.r, B.r), mur > 0.0, c.k);
+    if (!(mur > 0.0)) ct.impulse[2] = 0.0;
   }
 }
 
-void warm_start(const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies) {
-  for (const Constraint& c : cs) apply(c, c.p[0], c.p[1], c.p[2], bodies[c.a], bodies[c.b]);
+void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies) {
+  for_each_in_order(cs.size(), [&](std::size_t idx) {
+    const Constraint& c = cs[idx];
+    if (c.a < 0) return;
+    const double* p = s.contacts[idx].impulse;
+    apply(c, p[0], p[1], p[2], bodies[c.a], bodies[c.b]);
+  });
 }
 
-void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies, double relax) {
-  for (Constraint& c : cs) {
-    SolverBody& A = bodies[c.a];
-    SolverBody& B = bodies[c.b];
-    double p[3];
-    const Status st = local_solve(c, A, B, p);
-    if (relax != 1.0 && st == Status::Stick) {
+void sweep(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies,
+           const SolveLaws& L, double relax) {
+  Contact* ct = contacts.data();
+  const Constraint* cc = cs.data();
+  SolverBody* body = bodies.data();
+  const bool relaxed = relax != 1.0;
+  for_each_in_order(cs.size(), [&](std::size_t idx) {
+    const Constraint& c = cc[idx];
+    if (c.a < 0) return;
+    Contact& t = ct[idx];
+    SolverBody& A = body[c.a];
+    SolverBody& B = body[c.b];
+    const Derived d = derive(t, c, L);
+    double* P = t.impulse;
+    const Solution sol = local_solve(c, t, d, L, A, B);
+    double p[3] = {sol.p[0], sol.p[1], sol.p[2]};
+    if (relaxed && sol.status == Status::Stick) {
       // Over-relaxation of sticking updates (SOR in the linear regime). A
       // relaxed impulse outside the shifted cone is not projected: the exact
       // update is kept, so the fixed point is the exact one (a clamped
       // overshoot would pin sticking contacts on the cone's surface).
       double r[3];
-      for (int q = 0; q < 3; ++q) r[q] = c.p[q] + relax * (p[q] - c.p[q]);
-      const double S = r[0] + c.fa;
-      if (S >= 0.0 && std::abs(r[1]) <= c.mu * S && std::abs(r[2]) <= c.mur * S) {
+      for (int q = 0; q < 3; ++q) r[q] = P[q] + relax * (p[q] - P[q]);
+      const double S = r[0] + d.fa;
+      if (S >= 0.0 && std::abs(r[1]) <= d.mu * S && std::abs(r[2]) <= d.mur * S) {
         p[0] = r[0];
         p[1] = r[1];
         p[2] = r[2];
       }
     }
-    apply(c, p[0] - c.p[0], p[1] - c.p[1], p[2] - c.p[2], A, B);
-    c.p[0] = p[0];
-    c.p[1] = p[1];
-    c.p[2] = p[2];
-  }
+    apply(c, p[0] - P[0], p[1] - P[1], p[2] - P[2], A, B);
+    P[0] = p[0];
+    P[1] = p[1];
+    P[2] = p[2];
+  });
 }
 
-Residual check(const std::vector<Constraint>& cs, const std::vector<SolverBody>& bodies) {
+Residual check(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+               const std::vector<SolverBody>& bodies, const SolveLaws& L) {
   Residual r;
   double sum_dp2 = 0.0, max_dp2 = 0.0, sum_p = 0.0;
   std::size_t n_loaded = 0;
-  for (const Constraint& c : cs) {
-    double p[3];
+  for_each_in_order(cs.size(), [&](std::size_t idx) {
+    const Constraint& c = cs[idx];
+    if (c.a < 0) return;
+    const Contact& t = contacts[idx];
+    const double* P = t.impulse;
     const SolverBody& A = bodies[c.a];
     const SolverBody& B = bodies[c.b];
-    const Status st = local_solve(c, A, B, p);
+    const Solution sol = local_solve(c, t, derive(t, c, L), L, A, B);
+    const double* p = sol.p;
+    const Status st = sol.status;
     // P_r / l compares with P_n, P_t (l: mean diameter; a wall has r = 0).
     const double l = A.r > 0.0 && B.r > 0.0 ? A.r + B.r : 2.0 * std::max(A.r, B.r);
     const double inv_l = l > 0.0 ? 1.0 / l : 0.0;
-    const double dn = p[0] - c.p[0], dt = p[1] - c.p[1], dr = (p[2] - c.p[2]) * inv_l;
+    const double dn = p[0] - P[0], dt = p[1] - P[1], dr = (p[2] - P[2]) * inv_l;
     const double dp2 = dn * dn + dt * dt + dr * dr;
-    const double pr = c.p[2] * inv_l;
-    const double pn = std::sqrt(c.p[0] * c.p[0] + c.p[1] * c.p[1] + pr * pr);
+    const double pr = P[2] * inv_l;
+    const double pn = std::sqrt(P[0] * P[0] + P[1] * P[1] + pr * pr);
     sum_dp2 += dp2;
     max_dp2 = std::max(max_dp2, dp2);
     if (pn > 0.0 || dp2 > 0.0) {
@@ -184,7 +283,7 @@ Residual check(const std::vector<Constraint>& cs, const std::vector<SolverBody>&
       case Status::Slide: ++r.slide; break;
       case Status::Roll: ++r.roll; break;
     }
-  }
+  });
   if (n_loaded == 0) return r;  // nothing loaded, nothing moving: converged
   const double mean_p = sum_p / static_cast<double>(n_loaded);
   if (!(mean_p > 0.0)) {
@@ -196,29 +295,59 @@ Residual check(const std::vector<Constraint>& cs, const std::vector<SolverBody>&
   return r;
 }
 
+bool opened_at_full_tension(const Contact& ct, const Constraint& c, const SolveLaws& L) {
+  if (c.a < 0 || !ct.bonded) return false;
+  const double fa = derive(ct, c, L).fa;
+  const double S = ct.impulse[0] + fa;
+  const double eps = 1e-9;
+  return S <= eps * (fa + std::abs(ct.impulse[0]));
+}
+
 void store(const std::vector<Constraint>& cs, WorldState& s) {
+  const SolveLaws L = solve_laws(s);
   const double dt = s.solver.dt;
   const std::vector<SolverBody>& bodies = s.disks.solver;
-  for (const Constraint& c : cs) {
-    Contact& ct = s.contacts[c.contact];
-    ct.impulse[0] = c.p[0];
-    ct.impulse[1] = c.p[1];
-    ct.impulse[2] = c.p[2];
-    if (!ct.bonded) continue;
+  const std::size_t nc = cs.size();
+  for (std::size_t idx = 0; idx < nc; ++idx) {
+    const Constraint& c = cs[idx];
+    Contact& ct = s.contacts[idx];
+    if (c.a < 0 || !ct.bonded) continue;
     // Creep of the step: the end-of-step local velocities with the biases
     // (what the bond actually did relative to where it should be), unless
     // the component sat at its threshold (plastic motion: the bond keeps it).
-    const LocalVelocity u = local_velocity(c, bodies[c.a], bodies[c.b]);
-    const double S = c.p[0] + c.fa;
+    const Derived d = derive(ct, c, L);
+    const LocalVelocity u = local_velocity(c, d, bodies[c.a], bodies[c.b]);
+    const double* P = ct.impulse;
+    const double S = P[0] + d.fa;
     const double eps = 1e-9;
-    const bool open = S <= eps * (c.fa + std::abs(c.p[0]));
-    const bool slide = open || std::abs(c.p[1]) >= (1.0 - eps) * c.mu * S;
-    const bool roll = open || c.mur <= 0.0 || std::abs(c.p[2]) >= (1.0 - eps) * c.mur * S;
+    const bool open = S <= eps * (d.fa + std::abs(P[0]));
+    const bool slide = open || std::abs(P[1]) >= (1.0 - eps) * d.mu * S;
+    const bool roll = open || d.mur <= 0.0 || std::abs(P[2]) >= (1.0 - eps) * d.mur * S;
     ct.creep_t = slide ? 0.0f : static_cast<float>(dt * u.ut);
     ct.creep_r = roll ? 0.0f : static_cast<float>(dt * u.wr);
-    // gap0: re-read after the positions move (bonds stage), when open.
-    ct.opened = open ? 1 : 0;
+    // gap0: re-read after the positions move (bonds stage) when open: see
+    // opened_at_full_tension().
   }
+}
+
+std::size_t count_active(const std::vector<Constraint>& cs) {
+  std::size_t n = 0;
+  for (const Constraint& c : cs) n += c.a >= 0;
+  return n;
+}
+
+double force_y_on(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs, std::int32_t body,
+                  double dt) {
+  double fy = 0.0;
+  for_each_in_order(cs.size(), [&](std::size_t idx) {
+    const Constraint& c = cs[idx];
+    if (c.a < 0) return;
+    const double* p = contacts[idx].impulse;
+    const double iy = p[0] * c.ny + p[1] * c.nx;  // y-impulse on b
+    if (c.b == body) fy += iy;
+    if (c.a == body) fy -= iy;
+  });
+  return fy / dt;
 }
 
 }  // namespace cemcd::detail

@@ -1,6 +1,14 @@
 // Nonlinear Gauss-Seidel over the contact constraints (Jean-Moreau contact
 // dynamics). Each stage is a free function over flat arrays: prepare, warm
-// start, sweep, check, store. The sweep never touches disk objects.
+// start, sweep, check, store. The sweep never touches disk objects: it reads
+// the constraint scratch cs[k], updates the impulses of contacts[k] in place
+// and the velocities of the solver bodies.
+//
+// Visiting order: the contacts are sorted by their first disk (and the disks
+// are in cell order), so neighbours in the list share a body. Every pass
+// visits them in kStride interleaved runs (contact r * run + k at position
+// kStride * k + r), which keeps successive updates on different bodies (no
+// store-to-load stall) while each run stays a sequential stream.
 #pragma once
 
 #include <vector>
@@ -10,19 +18,27 @@
 
 namespace cemcd::detail {
 
-// Build the constraints of this step from the persistent contacts, in an
-// order where consecutive updates rarely share a body. Impulses of the last
-// step are the starting guess.
-void prepare(const WorldState& s, std::vector<Constraint>& out);
+constexpr std::size_t kStride = 4;
+
+// The laws and step constants the passes derive per-contact values from.
+SolveLaws solve_laws(const WorldState& s);
+
+// Build this step's scratch beside the persistent contacts (cs has the
+// contacts' size afterwards). Contacts outside the solve (both sides on one
+// rigid body, or nothing can move) get a < 0 and zero impulses; a contact
+// without rolling resistance gets a zero rolling impulse. The impulses of the
+// last step are the starting guess.
+void prepare(WorldState& s, std::vector<Constraint>& cs);
 
 // Apply the starting impulses to the free velocities.
-void warm_start(const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies);
+void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies);
 
 // One Gauss-Seidel pass: each contact's local problem solved exactly against
 // the current velocities; only the change of its accumulated impulse is
 // applied, scaled by the relaxation factor (1: plain NLGS; 1 < relax < 2:
 // successive over-relaxation, projected back into the admissible set).
-void sweep(std::vector<Constraint>& cs, std::vector<SolverBody>& bodies, double relax = 1.0);
+void sweep(std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+           std::vector<SolverBody>& bodies, const SolveLaws& laws, double relax = 1.0);
 
 // Convergence, measured without changing anything: the change each contact's
 // local solve would make now, relative to the mean impulse (LMGC90 QM/MAX).
@@ -31,9 +47,22 @@ struct Residual {
   double max = 0.0;  // max |dP| / mean |P|
   int open = 0, stick = 0, slide = 0, roll = 0;  // status counts
 };
-Residual check(const std::vector<Constraint>& cs, const std::vector<SolverBody>& bodies);
+Residual check(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+               const std::vector<SolverBody>& bodies, const SolveLaws& laws);
 
-// Copy the accumulated impulses back into the persistent contacts.
+// Creep of the bonded contacts from the end-of-step velocities (the impulses
+// are already in the contacts).
 void store(const std::vector<Constraint>& cs, WorldState& s);
+
+// A bonded contact in the solve that ended the step open at full tension
+// (its bond then holds the new gap: see break_bonds).
+bool opened_at_full_tension(const Contact& ct, const Constraint& c, const SolveLaws& laws);
+
+// Number of contacts in the solve.
+std::size_t count_active(const std::vector<Constraint>& cs);
+
+// Average force of the disks on solver body `body` over the step, N/m (y).
+double force_y_on(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                  std::int32_t body, double dt);
 
 }  // namespace cemcd::detail

@@ -1,6 +1,7 @@
 // One time step, top to bottom: detect, prepare, warm start, solve, store,
 // integrate, bonds.
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "bonds.hpp"
@@ -11,21 +12,6 @@
 #include "nlgs.hpp"
 
 namespace cemcd {
-
-namespace {
-
-// Average force of the disks on the top wall over the step, N/m (upward +).
-double force_on_top_wall(const std::vector<detail::Constraint>& cs, std::int32_t top, double dt) {
-  double fy = 0.0;
-  for (const detail::Constraint& c : cs) {
-    const double iy = c.p[0] * c.ny + c.p[1] * c.nx;  // y-impulse on b
-    if (c.b == top) fy += iy;
-    if (c.a == top) fy -= iy;
-  }
-  return fy / dt;
-}
-
-}  // namespace
 
 StepReport World::step() {
   Impl& m = *impl_;
@@ -43,18 +29,20 @@ StepReport World::step() {
   // 2. free velocities, 3. prepare, 4. warm start
   detail::free_velocities(s);
   detail::prepare(s, m.constraints);
-  detail::warm_start(m.constraints, s.disks.solver);
+  detail::warm_start(s, m.constraints, s.disks.solver);
+  const detail::SolveLaws laws = detail::solve_laws(s);
+  const std::size_t n_active = detail::count_active(m.constraints);
 
   // 5. solve: NLGS sweeps, convergence checked by a separate pass
-  if (m.constraints.empty()) {
+  if (n_active == 0) {
     rep.converged = true;
   }
   while (!rep.converged && rep.iterations < st.max_iter) {
-    detail::sweep(m.constraints, s.disks.solver, st.relax);
+    detail::sweep(s.contacts, m.constraints, s.disks.solver, laws, st.relax);
     ++rep.iterations;
     if (rep.iterations == 1 || rep.iterations % st.check_every == 0 ||
         rep.iterations == st.max_iter) {
-      const detail::Residual r = detail::check(m.constraints, s.disks.solver);
+      const detail::Residual r = detail::check(s.contacts, m.constraints, s.disks.solver, laws);
       rep.residual_qm = r.qm;
       rep.residual_max = r.max;
       rep.n_open = r.open;
@@ -65,20 +53,20 @@ StepReport World::step() {
     }
   }
   if (!rep.converged) ++s.counters.unconverged_steps;
-  rep.n_constraints = static_cast<int>(m.constraints.size());
+  rep.n_constraints = static_cast<int>(n_active);
 
-  // 6. store impulses (contacts outside the solve carry none)
-  for (Contact& c : s.contacts) c.impulse[0] = c.impulse[1] = c.impulse[2] = 0.0;
+  // 6. store: the impulses are already in the contacts (those outside the
+  //    solve carry none); the bonds' creep
   detail::store(m.constraints, s);
-  m.top_wall_force_y = force_on_top_wall(
-      m.constraints, static_cast<std::int32_t>(s.disks.size()) + 1, st.dt);
+  m.top_wall_force_y = detail::force_y_on(s.contacts, m.constraints,
+                                          static_cast<std::int32_t>(s.disks.size()) + 1, st.dt);
 
   // 7. integrate positions with the end-of-step velocities
   const double vmax = detail::update_positions(s);
   s.counters.drift += st.dt * (2.0 * vmax + std::abs(s.disks.solver[s.disks.size() + 1].vy));
 
   // 8. bonds: rupture, then creation
-  rep.bonds_broken = detail::break_bonds(s);
+  rep.bonds_broken = detail::break_bonds(s, &m.constraints);
   if (s.kinetics.creation == BondCreation::Always) {
     rep.bonds_formed = detail::form_bonds(s, false);
   }
@@ -96,13 +84,23 @@ std::int64_t World::benchmark_sweeps(int sweeps) {
     detail::rebuild_contacts(s);
     m.neighbours_valid = true;
   }
+  // Leaves the state as it was: velocities and impulses are restored (the
+  // solver scratch is rebuilt by the next step anyway).
   const std::vector<SolverBody> saved = s.disks.solver;
+  std::vector<std::array<double, 3>> saved_p(s.contacts.size());
+  for (std::size_t k = 0; k < s.contacts.size(); ++k)
+    for (int q = 0; q < 3; ++q) saved_p[k][q] = s.contacts[k].impulse[q];
   detail::free_velocities(s);
   detail::prepare(s, m.constraints);
-  detail::warm_start(m.constraints, s.disks.solver);
-  for (int k = 0; k < sweeps; ++k) detail::sweep(m.constraints, s.disks.solver, s.solver.relax);
+  detail::warm_start(s, m.constraints, s.disks.solver);
+  const detail::SolveLaws laws = detail::solve_laws(s);
+  for (int k = 0; k < sweeps; ++k)
+    detail::sweep(s.contacts, m.constraints, s.disks.solver, laws, s.solver.relax);
+  const std::size_t n_active = detail::count_active(m.constraints);
   s.disks.solver = saved;
-  return static_cast<std::int64_t>(sweeps) * static_cast<std::int64_t>(m.constraints.size());
+  for (std::size_t k = 0; k < s.contacts.size(); ++k)
+    for (int q = 0; q < 3; ++q) s.contacts[k].impulse[q] = saved_p[k][q];
+  return static_cast<std::int64_t>(sweeps) * static_cast<std::int64_t>(n_active);
 }
 
 std::size_t World::memory_bytes() const {

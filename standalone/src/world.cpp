@@ -119,6 +119,14 @@ World::World(const WorldDef& def) : impl_(std::make_unique<Impl>()) {
   Disks& d = s.disks;
   const std::size_t n = def.disks.size();
   double sum_d = 0.0, xmin = 1e300, xmax = -1e300;
+  // Exact capacities (push_back would leave up to 2x).
+  d.id.reserve(n);
+  d.x.reserve(n);
+  d.y.reserve(n);
+  d.theta.reserve(n);
+  d.r.reserve(n);
+  d.flags.reserve(n);
+  d.solver.reserve(n + 2);
   for (std::size_t k = 0; k < n; ++k) {
     const DiskDef& dd = def.disks[k];
     d.id.push_back(static_cast<std::int32_t>(k));

@@ -60,15 +60,27 @@ struct Wall {
 };
 
 // One persistent contact (a neighbour pair within the detection margin).
-// Invariant: i < j for disk pairs; j < 0 for a wall.
-struct Contact {
+// Invariant: i < j for disk pairs; j < 0 for a wall. 64 bytes, one cache
+// line, no padding; what the NLGS derives from it for one step (normal,
+// bias, inverse block, solver bodies) is scratch beside it, rebuilt every
+// step (src/constraints.hpp), so a checkpoint saves only this.
+struct alignas(64) Contact {
   std::int32_t i = 0;      // internal disk index
   std::int32_t j = 0;      // internal disk index, or kBottomWall / kTopWall
-  std::int32_t shift = 0;  // periodic image of j: x_j + shift * width
+  std::int16_t shift = 0;  // periodic image of j: x_j + shift * width (|shift| <= 32767, checked)
   std::uint8_t bonded = 0; // 1: intact cemented bond
   std::uint8_t anchor = 0; // bond zone fixed to 0: i, 1: j (flips when bodies are renumbered)
-  std::uint8_t opened = 0; // bonded and opened at full tension during the last step
-  std::uint8_t pad = 0;
+  // Creep of an intact bond while it sticks (numerical, from the NLGS
+  // tolerance): the gap it holds, and the tangential slip and relative
+  // rotation accumulated since it last moved at a threshold. The next step
+  // steers them back (a rigid bond does not creep); a component that moved at
+  // its threshold (opening at f_a, sliding, rolling) is reset, so plastic
+  // motion stays and counts towards Omega.
+  float gap0 = 0.0f;                // m
+  // Accumulated impulses of the last step: normal (compression positive),
+  // tangential (on j along t = perp(n)), rolling (couple on i; -couple on j).
+  // The NLGS accumulates them here directly (no copy in the solver scratch).
+  double impulse[3] = {0.0, 0.0, 0.0};  // N s/m, N s/m, N s
   // Bond (paper Fig. 6b), with A the anchor and B the other body: the
   // material point of B at the contact when the bond formed, in B's body
   // frame, and where it was then in A's body frame. The bond breaks once that
@@ -78,20 +90,10 @@ struct Contact {
   // ~5e-10 m at a radius of 5e-3 m.
   float point_b[2] = {0.0f, 0.0f};  // m
   float ref_a[2] = {0.0f, 0.0f};    // m
-  // Creep of an intact bond while it sticks (numerical, from the NLGS
-  // tolerance): the gap it holds, and the tangential slip and relative
-  // rotation accumulated since it last moved at a threshold. The next step
-  // steers them back (a rigid bond does not creep); a component that moved at
-  // its threshold (opening at f_a, sliding, rolling) is reset, so plastic
-  // motion stays and counts towards Omega.
-  float gap0 = 0.0f;                // m
-  float creep_t = 0.0f;             // m
-  float creep_r = 0.0f;             // rad
-  float pad2 = 0.0f;
-  // Accumulated impulses of the last step: normal (compression positive),
-  // tangential (on j along t = perp(n)), rolling (couple on i; -couple on j).
-  double impulse[3] = {0.0, 0.0, 0.0};  // N s/m, N s/m, N s
+  float creep_t = 0.0f;             // m   (see gap0)
+  float creep_r = 0.0f;             // rad (see gap0)
 };
+static_assert(sizeof(Contact) == 64, "Contact: one cache line");
 
 struct Counters {
   std::int64_t step = 0;            // steps done
