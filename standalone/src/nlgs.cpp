@@ -212,41 +212,80 @@ void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vec
   });
 }
 
-void sweep(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies,
-           const SolveLaws& L, double relax) {
-  Contact* ct = contacts.data();
-  const Constraint* cc = cs.data();
-  SolverBody* body = bodies.data();
-  const bool relaxed = relax != 1.0;
-  for_each_in_order(cs.size(), [&](std::size_t idx) {
-    const Constraint& c = cc[idx];
-    if (c.a < 0) return;
-    Contact& t = ct[idx];
-    SolverBody& A = body[c.a];
-    SolverBody& B = body[c.b];
-    const Derived d = derive(t, c, L);
-    double* P = t.impulse;
-    const Solution sol = local_solve(c, t, d, L, A, B);
-    double p[3] = {sol.p[0], sol.p[1], sol.p[2]};
-    if (relaxed && sol.status == Status::Stick) {
-      // Over-relaxation of sticking updates (SOR in the linear regime). A
-      // relaxed impulse outside the shifted cone is not projected: the exact
-      // update is kept, so the fixed point is the exact one (a clamped
-      // overshoot would pin sticking contacts on the cone's surface).
-      double r[3];
-      for (int q = 0; q < 3; ++q) r[q] = P[q] + relax * (p[q] - P[q]);
-      const double S = r[0] + d.fa;
-      if (S >= 0.0 && std::abs(r[1]) <= d.mu * S && std::abs(r[2]) <= d.mur * S) {
-        p[0] = r[0];
-        p[1] = r[1];
-        p[2] = r[2];
+namespace {
+
+// One contact's update: exact local solve, (over-relaxed) impulse change
+// applied to both bodies, accumulated impulse updated in place.
+template <bool kRelaxed>
+inline void update(const Constraint& c, Contact& t, SolverBody* body, const SolveLaws& L, double relax) {
+  SolverBody& A = body[c.a];
+  SolverBody& B = body[c.b];
+  const Derived d = derive(t, c, L);
+  double* P = t.impulse;
+  const Solution sol = local_solve(c, t, d, L, A, B);
+  double p[3] = {sol.p[0], sol.p[1], sol.p[2]};
+  if (kRelaxed && sol.status == Status::Stick) {
+    // Over-relaxation of sticking updates (SOR in the linear regime). A
+    // relaxed impulse outside the shifted cone is not projected: the exact
+    // update is kept, so the fixed point is the exact one (a clamped
+    // overshoot would pin sticking contacts on the cone's surface).
+    double r[3];
+    for (int q = 0; q < 3; ++q) r[q] = P[q] + relax * (p[q] - P[q]);
+    const double S = r[0] + d.fa;
+    if (S >= 0.0 && std::abs(r[1]) <= d.mu * S && std::abs(r[2]) <= d.mur * S) {
+      p[0] = r[0];
+      p[1] = r[1];
+      p[2] = r[2];
+    }
+  }
+  apply(c, p[0] - P[0], p[1] - P[1], p[2] - P[2], A, B);
+  P[0] = p[0];
+  P[1] = p[1];
+  P[2] = p[2];
+}
+
+// The interleaved order of for_each_in_order, written out: kStride streams
+// advanced together, so the hot loop has no index arithmetic beyond pointer
+// increments, and the next records of each stream are prefetched.
+template <bool kRelaxed>
+void sweep_streams(Contact* ct, const Constraint* cc, SolverBody* body, std::size_t nc, const SolveLaws& L,
+                   double relax) {
+  static_assert(kStride == 4, "the sweep is written for four streams");
+  const std::size_t run = (nc + kStride - 1) / kStride;
+  const std::size_t full = nc >= 3 * run ? nc - 3 * run : 0;  // positions where all four streams are in range
+  const Constraint* c0 = cc;
+  Contact* t0 = ct;
+  constexpr std::size_t kAhead = 8;  // records prefetched ahead in each stream
+  std::size_t k = 0;
+  for (; k < full; ++k) {
+    if (k + kAhead < run) {
+      for (std::size_t r = 0; r < kStride; ++r) {
+        __builtin_prefetch(c0 + r * run + k + kAhead);
+        __builtin_prefetch(t0 + r * run + k + kAhead, 1);
       }
     }
-    apply(c, p[0] - P[0], p[1] - P[1], p[2] - P[2], A, B);
-    P[0] = p[0];
-    P[1] = p[1];
-    P[2] = p[2];
-  });
+    for (std::size_t r = 0; r < kStride; ++r) {
+      const Constraint& c = c0[r * run + k];
+      if (c.a >= 0) update<kRelaxed>(c, t0[r * run + k], body, L, relax);
+    }
+  }
+  for (; k < run; ++k) {
+    for (std::size_t r = 0; r < kStride; ++r) {
+      const std::size_t idx = r * run + k;
+      if (idx < nc && cc[idx].a >= 0) update<kRelaxed>(cc[idx], ct[idx], body, L, relax);
+    }
+  }
+}
+
+}  // namespace
+
+void sweep(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies,
+           const SolveLaws& L, double relax) {
+  if (relax != 1.0) {
+    sweep_streams<true>(contacts.data(), cs.data(), bodies.data(), cs.size(), L, relax);
+  } else {
+    sweep_streams<false>(contacts.data(), cs.data(), bodies.data(), cs.size(), L, relax);
+  }
 }
 
 Residual check(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
