@@ -32,7 +32,7 @@ struct Derived {
   double mu, mur, fa, bias_t, bias_r;
 };
 
-inline Derived derive(const Contact& ct, const Constraint& c, const SolveLaws& L) {
+__attribute__((always_inline)) inline Derived derive(const Contact& ct, const Constraint& c, const SolveLaws& L) {
   const int b = ct.bonded != 0;
   Derived d;
   d.mu = L.mu_s[b];
@@ -59,7 +59,7 @@ struct LocalVelocity {
   double un, ut, wr;
 };
 
-inline LocalVelocity local_velocity(const Constraint& c, const Derived& d, const SolverBody& A,
+__attribute__((always_inline)) inline LocalVelocity local_velocity(const Constraint& c, const Derived& d, const SolverBody& A,
                                     const SolverBody& B) {
   const double dvx = B.vx - A.vx, dvy = B.vy - A.vy;
   return {dvx * c.nx + dvy * c.ny + c.bias, -dvx * c.ny + dvy * c.nx - B.w * B.r - A.w * A.r + d.bias_t,
@@ -113,7 +113,7 @@ __attribute__((noinline)) Solution solve_rest(const Constraint& c, const Contact
 }
 
 // The exact local solution for the current velocities.
-inline Solution local_solve(const Constraint& c, const Contact& t, const Derived& d, const SolveLaws& L,
+__attribute__((always_inline)) inline Solution local_solve(const Constraint& c, const Contact& t, const Derived& d, const SolveLaws& L,
                             const SolverBody& A, const SolverBody& B) {
   const double* P = t.impulse;
   const LocalVelocity u = local_velocity(c, d, A, B);
@@ -129,7 +129,7 @@ inline Solution local_solve(const Constraint& c, const Contact& t, const Derived
   return solve_rest(c, t, L, A, B, p0);
 }
 
-inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBody& A, SolverBody& B) {
+__attribute__((always_inline)) inline void apply(const Constraint& c, double dn, double dt, double dr, SolverBody& A, SolverBody& B) {
   const double ix = dn * c.nx - dt * c.ny;  // impulse on b: dn n + dt t
   const double iy = dn * c.ny + dt * c.nx;
   A.vx -= A.imx * ix;
@@ -217,7 +217,7 @@ namespace {
 // One contact's update: exact local solve, (over-relaxed) impulse change
 // applied to both bodies, accumulated impulse updated in place.
 template <bool kRelaxed>
-inline void update(const Constraint& c, Contact& t, SolverBody* body, const SolveLaws& L, double relax) {
+__attribute__((always_inline)) inline void update(const Constraint& c, Contact& t, SolverBody* body, const SolveLaws& L, double relax) {
   SolverBody& A = body[c.a];
   SolverBody& B = body[c.b];
   const Derived d = derive(t, c, L);
@@ -248,7 +248,7 @@ inline void update(const Constraint& c, Contact& t, SolverBody* body, const Solv
 // advanced together, so the hot loop has no index arithmetic beyond pointer
 // increments, and the next records of each stream are prefetched.
 template <bool kRelaxed>
-void sweep_streams(Contact* ct, const Constraint* cc, SolverBody* body, std::size_t nc, const SolveLaws& L,
+__attribute__((always_inline)) inline void sweep_streams(Contact* ct, const Constraint* cc, SolverBody* body, std::size_t nc, const SolveLaws& L,
                    double relax) {
   static_assert(kStride == 4, "the sweep is written for four streams");
   const std::size_t run = (nc + kStride - 1) / kStride;
@@ -277,14 +277,50 @@ void sweep_streams(Contact* ct, const Constraint* cc, SolverBody* body, std::siz
   }
 }
 
+// The same code compiled twice: for the baseline x86-64 instruction set and,
+// where the CPU has it, with the AVX2 encodings (three-operand instructions:
+// fewer register copies). No FMA: every operation and its rounding is the
+// same, so both give the same bits.
+template <bool kRelaxed>
+void sweep_baseline(Contact* ct, const Constraint* cc, SolverBody* body, std::size_t nc, const SolveLaws& L,
+                    double relax) {
+  sweep_streams<kRelaxed>(ct, cc, body, nc, L, relax);
+}
+#if defined(__x86_64__) && defined(__GNUC__)
+#define CEMCD_SWEEP_AVX2 1
+template <bool kRelaxed>
+__attribute__((target("avx2"))) void sweep_avx2(Contact* ct, const Constraint* cc, SolverBody* body,
+                                                std::size_t nc, const SolveLaws& L, double relax) {
+  sweep_streams<kRelaxed>(ct, cc, body, nc, L, relax);
+}
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+#endif
+
 }  // namespace
 
 void sweep(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies,
            const SolveLaws& L, double relax) {
+  Contact* ct = contacts.data();
+  const Constraint* cc = cs.data();
+  SolverBody* body = bodies.data();
+  const std::size_t nc = cs.size();
+#if defined(CEMCD_SWEEP_AVX2)
+  if (cpu_has_avx2()) {
+    if (relax != 1.0) {
+      sweep_avx2<true>(ct, cc, body, nc, L, relax);
+    } else {
+      sweep_avx2<false>(ct, cc, body, nc, L, relax);
+    }
+    return;
+  }
+#endif
   if (relax != 1.0) {
-    sweep_streams<true>(contacts.data(), cs.data(), bodies.data(), cs.size(), L, relax);
+    sweep_baseline<true>(ct, cc, body, nc, L, relax);
   } else {
-    sweep_streams<false>(contacts.data(), cs.data(), bodies.data(), cs.size(), L, relax);
+    sweep_baseline<false>(ct, cc, body, nc, L, relax);
   }
 }
 
