@@ -74,13 +74,28 @@ double cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-long peak_rss_bytes() {
+long status_bytes(const char* key) {
   std::ifstream f("/proc/self/status");
   std::string line;
+  const std::size_t n = std::char_traits<char>::length(key);
   while (std::getline(f, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6)) * 1024;
+    if (line.rfind(key, 0) == 0) return std::stol(line.substr(n)) * 1024;
   }
   return 0;
+}
+long peak_rss_bytes() { return status_bytes("VmHWM:"); }
+long rss_bytes() { return status_bytes("VmRSS:"); }
+
+// Resets the peak RSS to the present RSS (Linux: "5" > /proc/self/clear_refs),
+// so that the peak of the stepping can be told from that of the construction
+// (the case definition and the overlap check exist only then). False if the
+// kernel refuses it.
+bool reset_peak_rss() {
+  std::ofstream f("/proc/self/clear_refs");
+  if (!f) return false;
+  f << "5";
+  f.close();
+  return !f.fail();
 }
 
 }  // namespace
@@ -97,6 +112,8 @@ int run_bench(const BenchOptions& o) {
   auto t0 = std::chrono::steady_clock::now();
   World world(bench_packing(o.disks, o.seed));
   const double build_s = seconds_since(t0);
+  const long build_peak = peak_rss_bytes();
+  const bool peak_reset = reset_peak_rss();
   world.set_top_wall_stress(0.1 * 3000.0);  // sigma* = 0.1
   world.step();                             // a first solve: realistic warm start from here
 
@@ -107,6 +124,7 @@ int run_bench(const BenchOptions& o) {
   for (int k = 0; k < o.steps; ++k) iterations += world.step().iterations;
   const double step_s = seconds_since(t0) / o.steps;
   const double step_cpu_s = (cpu_seconds() - c0) / o.steps;
+  const long step_peak = peak_rss_bytes();  // before the kernel timing (which saves a copy of the impulses)
 
   // The kernel: NLGS sweeps over the prepared constraint arrays.
   const int sweeps = o.sweeps > 0 ? o.sweeps : 100;
@@ -137,7 +155,13 @@ int run_bench(const BenchOptions& o) {
   j["ns_per_contact_update_in_steps"] =
       iterations > 0 ? 1e9 * step_s * o.steps / (static_cast<double>(iterations) * constraints) : 0.0;
   j["bytes_per_disk"] = static_cast<double>(world.memory_bytes()) / n;
-  j["peak_rss_bytes_per_disk"] = static_cast<double>(peak_rss_bytes()) / n;
+  // Peak RSS while stepping (whole process: program and libraries included,
+  // about 5 MB); the construction's peak separately. Without the reset both
+  // are the peak of the whole run.
+  j["peak_rss_bytes_per_disk"] = static_cast<double>(step_peak) / n;
+  j["peak_rss_build_bytes_per_disk"] = static_cast<double>(std::max(build_peak, step_peak)) / n;
+  j["rss_bytes_per_disk"] = static_cast<double>(rss_bytes()) / n;
+  j["peak_rss_reset"] = peak_reset;
   j["build_seconds"] = build_s;
   j["seed"] = o.seed;
   if (o.json) {
@@ -148,8 +172,11 @@ int run_bench(const BenchOptions& o) {
     fmt::print("kernel: {} sweeps, {:.2f} ns per contact update\n", sweeps, ns_per_update);
     fmt::print("steps: {:.3f} ms per step, {:.1f} NLGS sweeps per step\n", 1e3 * step_s,
                static_cast<double>(iterations) / o.steps);
-    fmt::print("memory: {:.0f} bytes per disk (state + scratch), peak RSS {:.0f} bytes per disk\n",
-               static_cast<double>(world.memory_bytes()) / n, static_cast<double>(peak_rss_bytes()) / n);
+    fmt::print("memory: {:.0f} bytes per disk (state + scratch), peak RSS {:.0f} bytes per disk while stepping, {:.0f} with the construction\n",
+               static_cast<double>(world.memory_bytes()) / n, static_cast<double>(step_peak) / n,
+               static_cast<double>(std::max(build_peak, step_peak)) / n);
+    fmt::print("(CPU time: {:.2f} ns per contact update, {:.3f} ms per step)\n", cpu_ns_per_update,
+               1e3 * step_cpu_s);
   }
   return 0;
 }

@@ -324,6 +324,23 @@ void sweep(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, st
   }
 }
 
+void sweep_baseline_isa(std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                        std::vector<SolverBody>& bodies, const SolveLaws& L, double relax) {
+  if (relax != 1.0) {
+    sweep_baseline<true>(contacts.data(), cs.data(), bodies.data(), cs.size(), L, relax);
+  } else {
+    sweep_baseline<false>(contacts.data(), cs.data(), bodies.data(), cs.size(), L, relax);
+  }
+}
+
+bool sweep_uses_avx2() {
+#if defined(CEMCD_SWEEP_AVX2)
+  return cpu_has_avx2();
+#else
+  return false;
+#endif
+}
+
 Residual check(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
                const std::vector<SolverBody>& bodies, const SolveLaws& L) {
   Residual r;

@@ -40,6 +40,14 @@ void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vec
 void sweep(std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
            std::vector<SolverBody>& bodies, const SolveLaws& laws, double relax = 1.0);
 
+// sweep() compiled for the baseline instruction set whatever the CPU (sweep()
+// takes an AVX2-encoded copy where the CPU has it; both give the same bits,
+// which a unit test checks).
+void sweep_baseline_isa(std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                        std::vector<SolverBody>& bodies, const SolveLaws& laws, double relax = 1.0);
+// Whether sweep() runs the AVX2-encoded copy on this CPU.
+bool sweep_uses_avx2();
+
 // Convergence, measured without changing anything: the change each contact's
 // local solve would make now, relative to the mean impulse (LMGC90 QM/MAX).
 struct Residual {

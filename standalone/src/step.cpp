@@ -22,6 +22,10 @@ StepReport World::step() {
   // 1. detect: rebuild the neighbour list once the disks may have moved by
   //    half the margin since the last rebuild.
   if (!m.neighbours_valid || s.counters.drift > 0.5 * detail::detection_margin(s)) {
+    // The last step's scratch is spent (prepare rebuilds it to the new
+    // list): released first, so that the rebuild's peak (old and new contact
+    // lists side by side) does not add to it.
+    std::vector<detail::Constraint>().swap(m.constraints);
     detail::rebuild_contacts(s);
     m.neighbours_valid = true;
   }

@@ -1,0 +1,123 @@
+// The solver's flat arrays: one cache line per contact record and per
+// constraint, exact capacities, contacts outside the solve, and the two
+// instruction-set copies of the sweep giving the same bits.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "cemcd/world.hpp"
+#include "nlgs.hpp"
+
+using namespace cemcd;
+using namespace cemcd::detail;
+
+namespace {
+
+// A small dense, fully bonded packing confined by the top wall (as `cemcd bench`).
+WorldDef packing(int ncol, int nrow, unsigned seed) {
+  const double a = 0.01, dy = a * std::sqrt(3.0) / 2.0;
+  WorldDef def;
+  def.periodic_width = ncol * a;
+  def.bottom_wall = 0.0;
+  def.top_wall = 0.5 * a + (nrow - 1) * dy + 0.5 * a;
+  def.bonded_law = ContactLaw{0.1, 30e3, 0.3, 0.0167};
+  def.unbonded_law = ContactLaw{0.0, 0.0, 0.3, 0.0};
+  def.kinetics.creation = BondCreation::Touching;
+  def.solver.dt = 1e-3;
+  def.solver.tol = 1e-6;
+  def.solver.tol_max = 1e-4;
+  def.solver.max_iter = 200;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int row = 0; row < nrow; ++row)
+    for (int col = 0; col < ncol; ++col) {
+      if (u(rng) < 0.15) continue;
+      DiskDef d;
+      d.x = (col + 0.5 * (row % 2)) * a;
+      d.y = 0.5 * a + row * dy;
+      d.r = 0.5 * a * (1.0 - 0.002 * u(rng));
+      d.vx = 0.01 * (u(rng) - 0.5);
+      def.disks.push_back(d);
+    }
+  return def;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+}  // namespace
+
+TEST(SolverArrays, RecordsAreOneCacheLine) {
+  EXPECT_EQ(sizeof(Contact), 64u);
+  EXPECT_EQ(sizeof(Constraint), 64u);
+  EXPECT_EQ(alignof(Contact), 64u);
+  EXPECT_EQ(alignof(Constraint), 64u);
+}
+
+TEST(SolverArrays, ContactListIsAllocatedToSize) {
+  World w(packing(16, 12, 1));
+  EXPECT_GT(w.state().contacts.size(), 300u);
+  EXPECT_EQ(w.state().contacts.capacity(), w.state().contacts.size());
+  EXPECT_EQ(w.state().disks.x.capacity(), w.state().disks.size());
+  EXPECT_EQ(w.state().disks.solver.capacity(), w.state().disks.size() + 2);
+}
+
+TEST(SolverArrays, BothSweepCopiesGiveTheSameBits) {
+  World w(packing(16, 12, 2));
+  w.set_top_wall_stress(300.0);
+  for (int k = 0; k < 3; ++k) w.step();
+  for (double relax : {1.0, 1.6}) {
+    WorldState s1 = w.state(), s2 = w.state();
+    std::vector<Constraint> c1, c2;
+    prepare(s1, c1);
+    prepare(s2, c2);
+    warm_start(s1, c1, s1.disks.solver);
+    warm_start(s2, c2, s2.disks.solver);
+    const SolveLaws laws = solve_laws(s1);
+    for (int k = 0; k < 40; ++k) {
+      sweep(s1.contacts, c1, s1.disks.solver, laws, relax);
+      sweep_baseline_isa(s2.contacts, c2, s2.disks.solver, laws, relax);
+    }
+    EXPECT_TRUE(same_bits(s1.disks.solver, s2.disks.solver)) << "relax " << relax;
+    EXPECT_TRUE(same_bits(s1.contacts, s2.contacts)) << "relax " << relax;
+    // and the sweeps did something
+    EXPECT_FALSE(same_bits(s1.disks.solver, w.state().disks.solver));
+  }
+  std::printf("sweep uses the AVX2 copy: %s\n", sweep_uses_avx2() ? "yes" : "no");
+}
+
+TEST(SolverArrays, ContactsOutsideTheSolveCarryNoImpulse) {
+  // Two fixed disks touching (nothing can move) and a free one on top.
+  WorldDef def;
+  def.gravity = {0.0, -9.81};
+  def.bonded_law.mu_r = def.unbonded_law.mu_r = 0.0;
+  DiskDef a, b, c;
+  a.x = 0.0; a.y = 0.0; a.r = 0.005; a.fixed = true;
+  b.x = 0.01; b.y = 0.0; b.r = 0.005; b.fixed = true;
+  c.x = 0.005; c.y = 0.005 * std::sqrt(3.0) * 2.0 / 2.0 + 1e-12; c.r = 0.005;
+  def.disks = {a, b, c};
+  World w(def);
+  WorldState s = w.state();
+  ASSERT_EQ(s.contacts.size(), 3u);
+  for (Contact& ct : s.contacts) ct.impulse[0] = ct.impulse[1] = ct.impulse[2] = 1.0;
+  std::vector<Constraint> cs;
+  prepare(s, cs);
+  ASSERT_EQ(cs.size(), 3u);
+  EXPECT_EQ(count_active(cs), 2u);
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const Contact& ct = s.contacts[k];
+    const bool both_fixed = (s.disks.flags[ct.i] & kFixed) && (s.disks.flags[ct.j] & kFixed);
+    EXPECT_EQ(cs[k].a < 0, both_fixed);
+    if (both_fixed) {
+      EXPECT_EQ(ct.impulse[0], 0.0);
+      EXPECT_EQ(ct.impulse[1], 0.0);
+      EXPECT_EQ(ct.impulse[2], 0.0);
+    } else {
+      EXPECT_EQ(ct.impulse[0], 1.0);
+      EXPECT_EQ(ct.impulse[2], 0.0) << "no rolling resistance: no rolling impulse";
+    }
+  }
+}
