@@ -128,11 +128,20 @@ int run_bench(const BenchOptions& o) {
 
   // The kernel: NLGS sweeps over the prepared constraint arrays.
   const int sweeps = o.sweeps > 0 ? o.sweeps : 100;
+  // benchmark_sweeps() prepares the constraints, warm starts, sweeps and
+  // restores the state: its cost without sweeps is timed first and taken
+  // off, so that the figure is the sweeps' alone (at 1e6 disks and 20
+  // sweeps the setup is a sizeable part of the call).
+  t0 = std::chrono::steady_clock::now();
+  c0 = cpu_seconds();
+  world.benchmark_sweeps(0);
+  const double setup_s = seconds_since(t0);
+  const double setup_cpu_s = cpu_seconds() - c0;
   t0 = std::chrono::steady_clock::now();
   c0 = cpu_seconds();
   const std::int64_t updates = world.benchmark_sweeps(sweeps);
-  const double sweep_s = seconds_since(t0);
-  const double sweep_cpu_s = cpu_seconds() - c0;
+  const double sweep_s = std::max(0.0, seconds_since(t0) - setup_s);
+  const double sweep_cpu_s = std::max(0.0, cpu_seconds() - c0 - setup_cpu_s);
   const double ns_per_update = updates > 0 ? 1e9 * sweep_s / static_cast<double>(updates) : 0.0;
   const double cpu_ns_per_update = updates > 0 ? 1e9 * sweep_cpu_s / static_cast<double>(updates) : 0.0;
 
@@ -148,6 +157,7 @@ int run_bench(const BenchOptions& o) {
   j["ns_per_contact_update"] = ns_per_update;
   j["cpu_ns_per_contact_update"] = cpu_ns_per_update;
   j["seconds"] = sweep_s;
+  j["setup_seconds"] = setup_s;
   j["steps"] = o.steps;
   j["ms_per_step"] = 1e3 * step_s;
   j["cpu_ms_per_step"] = 1e3 * step_cpu_s;

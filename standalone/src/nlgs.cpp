@@ -159,11 +159,12 @@ void prepare(WorldState& s, std::vector<Constraint>& out) {
   const Disks& d = s.disks;
   const double dt = s.solver.dt;
   const std::size_t nc = s.contacts.size();
-  // Scratch sized to the contacts: reallocated (exactly) only when it is too
-  // small or much too large, so its capacity stays within a few % of need.
+  // Scratch sized to the contacts, exactly: the contact list only changes
+  // at a rebuild, which releases the scratch first (step()); reallocated
+  // here too when it is too small or much too large.
   if (out.capacity() < nc || out.capacity() > nc + nc / 8 + 64) {
     std::vector<Constraint> fresh;
-    fresh.reserve(nc + nc / 32);
+    fresh.reserve(nc);
     out.swap(fresh);
   }
   out.resize(nc);
