@@ -16,7 +16,7 @@ namespace {
 
 // Visit the contacts in the interleaved order (see nlgs.hpp); f(k).
 template <class F>
-inline void for_each_in_order(std::size_t nc, F&& f) {
+__attribute__((always_inline)) inline void for_each_in_order(std::size_t nc, F&& f) {
   const std::size_t run = (nc + kStride - 1) / kStride;
   for (std::size_t k = 0; k < run; ++k) {
     for (std::size_t r = 0; r < kStride; ++r) {
@@ -342,8 +342,12 @@ bool sweep_uses_avx2() {
 #endif
 }
 
-Residual check(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
-               const std::vector<SolverBody>& bodies, const SolveLaws& L) {
+namespace {
+
+__attribute__((always_inline)) inline Residual check_body(const std::vector<Contact>& contacts,
+                                                          const std::vector<Constraint>& cs,
+                                                          const std::vector<SolverBody>& bodies,
+                                                          const SolveLaws& L) {
   Residual r;
   double sum_dp2 = 0.0, max_dp2 = 0.0, sum_p = 0.0;
   std::size_t n_loaded = 0;
@@ -386,6 +390,29 @@ Residual check(const std::vector<Contact>& contacts, const std::vector<Constrain
   r.qm = std::sqrt(sum_dp2 / static_cast<double>(n_loaded)) / mean_p;
   r.max = std::sqrt(max_dp2) / mean_p;
   return r;
+}
+
+Residual check_baseline(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                        const std::vector<SolverBody>& bodies, const SolveLaws& L) {
+  return check_body(contacts, cs, bodies, L);
+}
+#if defined(CEMCD_SWEEP_AVX2)
+__attribute__((target("avx2"))) Residual check_avx2(const std::vector<Contact>& contacts,
+                                                    const std::vector<Constraint>& cs,
+                                                    const std::vector<SolverBody>& bodies, const SolveLaws& L) {
+  return check_body(contacts, cs, bodies, L);
+}
+#endif
+
+}  // namespace
+
+// As the sweep: the AVX2-encoded copy where the CPU has it (same bits).
+Residual check(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+               const std::vector<SolverBody>& bodies, const SolveLaws& L) {
+#if defined(CEMCD_SWEEP_AVX2)
+  if (cpu_has_avx2()) return check_avx2(contacts, cs, bodies, L);
+#endif
+  return check_baseline(contacts, cs, bodies, L);
 }
 
 bool opened_at_full_tension(const Contact& ct, const Constraint& c, const SolveLaws& L) {
