@@ -256,13 +256,20 @@ __attribute__((always_inline)) inline void sweep_streams(Contact* ct, const Cons
   const std::size_t full = nc >= 3 * run ? nc - 3 * run : 0;  // positions where all four streams are in range
   const Constraint* c0 = cc;
   Contact* t0 = ct;
-  constexpr std::size_t kAhead = 8;  // records prefetched ahead in each stream
+  // Prefetch, per stream: the records kAhead positions ahead, and the two
+  // bodies of the constraint kAhead / 2 ahead (its record is in cache by then).
+  constexpr std::size_t kAhead = 16;
   std::size_t k = 0;
   for (; k < full; ++k) {
     if (k + kAhead < run) {
       for (std::size_t r = 0; r < kStride; ++r) {
         __builtin_prefetch(c0 + r * run + k + kAhead);
         __builtin_prefetch(t0 + r * run + k + kAhead, 1);
+        const Constraint& n = c0[r * run + k + kAhead / 2];
+        if (n.a >= 0) {
+          __builtin_prefetch(body + n.a, 1);
+          __builtin_prefetch(body + n.b, 1);
+        }
       }
     }
     for (std::size_t r = 0; r < kStride; ++r) {
