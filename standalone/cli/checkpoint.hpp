@@ -3,7 +3,8 @@
 // (cemcd::WorldState, every vector and scalar) and the run's bookkeeping
 // (RunBook), with a hash of the resolved case it belongs to.
 //
-// Format (version 1, little-endian, no padding bytes; see checkpoint.cpp):
+// Format (version kCheckpointVersion below, little-endian, no padding bytes;
+// see checkpoint.cpp; version 4: the 64-byte Contact, without opened):
 //   "CEMCDCKP"  u32 version  u32 0x01020304 (byte order)  u64 case hash
 //   u64 payload bytes, payload: WorldState then RunBook, field by field
 //   (a vector: u64 count then its elements; a string: u64 length then bytes)

@@ -205,7 +205,7 @@ void prepare(WorldState& s, std::vector<Constraint>& out) {
 }
 
 void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies) {
-  for_each_in_order(cs.size(), [&](std::size_t idx) {
+  for_each_in_order(cs.size(), [&](std::size_t idx) __attribute__((always_inline)) {
     const Constraint& c = cs[idx];
     if (c.a < 0) return;
     const double* p = s.contacts[idx].impulse;
@@ -358,7 +358,7 @@ __attribute__((always_inline)) inline Residual check_body(const std::vector<Cont
   Residual r;
   double sum_dp2 = 0.0, max_dp2 = 0.0, sum_p = 0.0;
   std::size_t n_loaded = 0;
-  for_each_in_order(cs.size(), [&](std::size_t idx) {
+  for_each_in_order(cs.size(), [&](std::size_t idx) __attribute__((always_inline)) {
     const Constraint& c = cs[idx];
     if (c.a < 0) return;
     const Contact& t = contacts[idx];
@@ -466,7 +466,7 @@ std::size_t count_active(const std::vector<Constraint>& cs) {
 double force_y_on(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs, std::int32_t body,
                   double dt) {
   double fy = 0.0;
-  for_each_in_order(cs.size(), [&](std::size_t idx) {
+  for_each_in_order(cs.size(), [&](std::size_t idx) __attribute__((always_inline)) {
     const Constraint& c = cs[idx];
     if (c.a < 0) return;
     const double* p = contacts[idx].impulse;
