@@ -15,7 +15,7 @@ exe="$build/standalone/cemcd"
 echo "| disks | contacts | ns / contact update (CPU) | ms / step (CPU) | sweeps / step | ms / sweep | bytes / disk (state + scratch) | peak RSS bytes / disk (stepping; with construction) |"
 echo "|---:|---:|---:|---:|---:|---:|---:|---:|"
 for n in "${sizes[@]}"; do
-  steps=5; sweeps=300; ((n >= 100000)) && { steps=2; sweeps=100; }; ((n >= 1000000)) && { steps=1; sweeps=50; }
+  steps=5; sweeps=1000; ((n >= 100000)) && { steps=2; sweeps=100; }; ((n >= 1000000)) && { steps=1; sweeps=50; }
   "$exe" bench --disks "$n" --steps "$steps" --sweeps "$sweeps" --json | /usr/bin/python3 -c '
 import json, sys
 j = json.loads(sys.stdin.read())
