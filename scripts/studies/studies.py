@@ -46,7 +46,7 @@ SCALES = {
         "yield_sigma": [-0.05, 0.0, 0.02, 0.05, 0.1, 0.2],
         "yield_gamma_max": 0.04,
         "steady_sigma": [0.02, 0.08, 0.15, 0.3],
-        "steady_gamma_max": 0.8,
+        "steady_gamma_max": 0.5,  # at tol 1e-5 a 1024-disk shear step takes ~3000 sweeps: ~1 h per 0.8 of gamma
         "steady_coh_sigma": [0.1],
         "surface": {0.1: [0.0, 0.3], 1.0: [0.0, 1.0]},
         "shear_step_fraction": 0.002,  # dt = 0.002 <d> / v_wall (default rule: 0.001)
@@ -244,10 +244,11 @@ def build_runs(scale: str) -> list[Run]:
 
 def _priority(r: Run) -> int:
     """Start order among the runs that are ready: the samples the tests start from, then the studies
-    from the cheapest (so that an interrupted study has as many figures as possible), the longest last."""
+    from the cheapest (so that an interrupted study has as many figures as possible), the long steady-state
+    shears last."""
     if r.study == "samples":
         return 0 if (r.meta.get("kind") == "aggregate" or r.meta.get("sigma_star") == 0.01) else 4
-    return {"k0": 1, "yield": 2, "steady": 3, "surface": 5, "conv_sample": 6, "conv": 7}.get(r.study, 8)
+    return {"k0": 1, "yield": 2, "surface": 5, "conv_sample": 6, "conv": 7, "steady": 8}.get(r.study, 9)
 
 
 STUDY_OF_ONLY = {
