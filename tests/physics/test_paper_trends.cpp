@@ -81,7 +81,13 @@ struct ShearTest {
 
 // Confinement then shear of a copy of the built sample.
 ShearTest shear(const Built& b, const ProtocolLaws& laws, double sigma_star, double gamma_max) {
-  World w{WorldState(b.state)};
+  // The tests' tolerance of the studies (scripts/studies/studies.py): at 1e-4 the NLGS leaves a
+  // spurious creep that breaks bonds and adds shear strength (convergence study).
+  WorldState s(b.state);
+  s.solver.tol = 1e-5;
+  s.solver.tol_max = 1e-3;
+  s.solver.max_iter = 3000;
+  World w{std::move(s)};
   ProtocolState ps = b.protocol;
   StageSpec conf;
   conf.kind = StageKind::Confine;
