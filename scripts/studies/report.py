@@ -422,8 +422,9 @@ def write_report(out) -> Path:
     if missing:
         L += ["", f"**Status: incomplete: {len(st.runs) - len(missing)} of {len(st.runs)} runs finished.** The "
                   "sections below use what exists; a figure or verdict without its runs says so or is missing. "
-                  "Continue the study with the same command (`bash scripts/run_main.sh`): finished runs are "
-                  "skipped, interrupted ones continue from their checkpoint."]
+                  "Continue the study with the same command (`bash scripts/"
+                  + ("run_paper_scale.sh" if st.manifest.get("scale") == "paper" else "run_main.sh")
+                  + "`): finished runs are skipped, interrupted ones continue from their checkpoint."]
     for sec in (section_fig08, section_fig10, section_fig11_12, section_fig13_18, section_fig19, section_convergence):
         try:
             sec(st, R, L)

@@ -8,14 +8,18 @@ Writes the cases under OUT/cases/, runs `cemcd run` for each into OUT/runs/NAME
 (in dependency order, up to --jobs at once), logs each run to OUT/logs/NAME.log,
 then makes the figures (plots.py) and OUT/report.md (report.py).
 
-Resumable: a run whose summary.json exists is skipped; one with a checkpoint
-but no summary is continued with --resume; so re-running the same command after
-an interruption continues the study. The wall time of every run is kept in
+Resumable: a finished run (summary.json and series.csv) is skipped when it ran
+the case it has now, from the samples its sources have now (a fingerprint of
+its case text and its sources' fingerprints, runs/NAME/study.fingerprint), so
+a changed parameter re-runs that run and everything that starts from it; one
+with a checkpoint of the same fingerprint is continued with --resume; so
+re-running the same command after an interruption continues the study. The wall time of every run is kept in
 OUT/timings.json (a skipped run keeps the time it was measured with).
 """
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import signal
@@ -36,28 +40,76 @@ def log(msg: str) -> None:
 
 
 class Runner:
-    def __init__(self, cemcd: Path, out: Path, jobs: int):
+    def __init__(self, cemcd: Path, out: Path, jobs: int, deps: dict[str, list[str]] | None = None):
         self.cemcd, self.out, self.jobs = cemcd, out, jobs
+        self.deps = deps or {}  # run name -> the runs it starts from (all runs of the study, selected or not)
         self.timings_path = out / "timings.json"
         self.timings = json.loads(self.timings_path.read_text()) if self.timings_path.exists() else {}
         self.partial = self.timings.setdefault("_partial", {})  # time of interrupted runs, added when they end
         (out / "logs").mkdir(parents=True, exist_ok=True)
         (out / "runs").mkdir(parents=True, exist_ok=True)
+        self._fp: dict[str, str] = {}
+
+    def fingerprint(self, name: str) -> str:
+        """sha256 of the run's case text and of its sources' fingerprints: what its results depend on."""
+        if name not in self._fp:
+            h = hashlib.sha256((self.out / "cases" / f"{name}.toml").read_bytes())
+            for d in self.deps.get(name, []):
+                h.update(self.fingerprint(d).encode())
+            self._fp[name] = h.hexdigest()
+        return self._fp[name]
 
     def done(self, name: str) -> bool:
-        return (self.out / "runs" / name / "summary.json").exists()
+        d = self.out / "runs" / name
+        summary = d / "summary.json"
+        if not summary.exists() or not (d / "series.csv").exists():
+            return False  # e.g. a fresh clone: only the summaries of the reference results are committed
+        stamp = d / "study.fingerprint"
+        if stamp.exists():
+            return stamp.read_text().strip() == self.fingerprint(name)
+        # A run finished before fingerprints were kept: adopted if its case file is not newer than its
+        # summary and its sources are done and not newer either.
+        t = summary.stat().st_mtime
+        if (self.out / "cases" / f"{name}.toml").stat().st_mtime > t:
+            return False
+        for dep in self.deps.get(name, []):
+            if not self.done(dep) or (self.out / "runs" / dep / "summary.json").stat().st_mtime > t:
+                return False
+        stamp.write_text(self.fingerprint(name) + "\n")
+        return True
+
+    def resumable(self, name: str) -> bool:
+        """A checkpoint of this very case and sources (started with the same fingerprint)."""
+        d = self.out / "runs" / name
+        if not (d / "checkpoint.bin").exists():
+            return False
+        started = d / "study.started"
+        return not started.exists() or started.read_text().strip() == self.fingerprint(name)
 
     def start(self, name: str, resume: bool) -> subprocess.Popen:
-        args = [str(self.cemcd), "run", str(self.out / "cases" / f"{name}.toml"), "--out",
-                str(self.out / "runs" / name)]
+        d = self.out / "runs" / name
+        args = [str(self.cemcd), "run", str(self.out / "cases" / f"{name}.toml"), "--out", str(d)]
         if resume:
             args.append("--resume")
+        else:
+            for stale in ("study.fingerprint", "summary.json"):  # results of another case or sample
+                (d / stale).unlink(missing_ok=True)
+        d.mkdir(parents=True, exist_ok=True)
+        (d / "study.started").write_text(self.fingerprint(name) + "\n")
         logf = open(self.out / "logs" / f"{name}.log", "a")
         logf.write(f"\n=== {time.strftime('%Y-%m-%d %H:%M:%S')} {' '.join(args)}\n")
         logf.flush()
         p = subprocess.Popen(args, stdout=logf, stderr=subprocess.STDOUT, cwd=str(ROOT))
         p.logf = logf  # type: ignore[attr-defined]
         return p
+
+    def finished(self, name: str) -> bool:
+        """After a run exited 0: its results are complete (then they carry its fingerprint)."""
+        d = self.out / "runs" / name
+        if (d / "summary.json").exists() and (d / "series.csv").exists():
+            (d / "study.fingerprint").write_text(self.fingerprint(name) + "\n")
+            return True
+        return False
 
     def save_timings(self) -> None:
         self.timings_path.write_text(json.dumps(self.timings, indent=1, sort_keys=True) + "\n")
@@ -92,7 +144,7 @@ class Runner:
         pending = [r for r in runs if not self.done(r.name)]
         n_skipped = n_done
         if n_done:
-            log(f"{n_done} of {n_total} runs already done (summary.json present): skipped")
+            log(f"{n_done} of {n_total} runs already done (results of the same case and sources): skipped")
         while pending or running:
             # start what can start
             for r in list(pending):
@@ -110,7 +162,7 @@ class Runner:
                         failed.add(r.name)
                         pending.remove(r)
                     continue
-                resume = (self.out / "runs" / r.name / "checkpoint.bin").exists()
+                resume = self.resumable(r.name)
                 p = self.start(r.name, resume)
                 running[r.name] = (p, time.time(), resume)
                 pending.remove(r)
@@ -133,7 +185,7 @@ class Runner:
                     p = self.start(name, False)
                     running[name] = (p, time.time(), False)
                     continue
-                if rc == 0 and self.done(name):
+                if rc == 0 and self.finished(name):
                     prev = self.partial.pop(name, {"wall_s": 0.0, "cpu_s": 0.0}) if resume else {"wall_s": 0.0,
                                                                                                  "cpu_s": 0.0}
                     self.timings[name] = {"wall_s": round(prev["wall_s"] + wall, 2),
@@ -184,7 +236,8 @@ def main(argv=None) -> int:
             print(f"run_studies: no cemcd binary at {a.cemcd} (build first: scripts/setup.sh)", file=sys.stderr)
             return 1
         t0 = time.time()
-        ok = Runner(a.cemcd, out, a.jobs).run_all(runs)
+        deps = {r.name: r.deps for r in studies.build_runs(a.scale)}
+        ok = Runner(a.cemcd, out, a.jobs, deps).run_all(runs)
         log(f"runs finished in {time.time() - t0:.1f} s")
     if not a.no_report:
         import plots

@@ -58,21 +58,25 @@ SCALES = {
     # The paper's: 10000 disks (hours; resumable).
     "paper": {
         "n": 10000,
-        "densify": {"max_time": 1000.0},
-        "confine_max_steps": 30000,
-        "test_confine": {},
+        # The small scale's criteria (measured at 10000 disks: aggregation + densification at sigma* = 0.01 with
+        # these took 1,034 s on a loaded machine; the default speed_tol 1e-3 was not met after 3,300 s).
+        "densify": {"speed_tol": 1e-2, "max_time": 100.0},
+        "confine_max_steps": 3000,  # as the small scale: at 10000 disks a confinement step costs ~0.2 s (3000 sweeps, the cap)
+        "test_confine": {"speed_tol": 1e-2},
         "densify_sigma": [0.01, 0.03, 0.1, 0.3, 1.0],
         "k0_sigma": [-0.12, -0.08, -0.04, 0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4],
         "k0_coh_sigma": [0.02, 0.05, 0.1, 0.2, 0.3, 0.4],
         "yield_sigma": [-0.1, 0.0, 0.02, 0.05, 0.1, 0.2],
-        "yield_gamma_max": 0.1,
+        "yield_gamma_max": 0.05,  # the peak comes within gamma 0.02 at the small scale; ~1,000 s per test here
         "steady_sigma": [0.02, 0.08, 0.15, 0.3],
         "steady_gamma_max": 2.5,
         "steady_coh_sigma": [0.02, 0.1, 0.3],
         "surface": {0.1: [-0.1, 0.0, 0.1, 0.3], 1.0: [-0.1, 0.0, 0.3, 1.0]},
-        "shear_step_fraction": None,  # the default rule (0.001)
-        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.001, 1e-5],
-                 "settings": [[0.002, 1e-5], [0.001, 1e-5], [0.0005, 1e-5], [0.001, 3e-6], [0.001, 1e-4]],
+        # As the small scale: the convergence study finds dt = 0.004 and 0.001 <d> / v_wall within the seed
+        # scatter of 0.002 (results/small/report.md), and the cost is proportional to the number of steps.
+        "shear_step_fraction": 0.002,
+        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
+                 "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
                  "seeds": [1, 2, 3]},
     },
 }

@@ -80,8 +80,7 @@ from yade import (Bo1_Box_Aabb, Bo1_Sphere_Aabb, CohFrictMat, CohFrictPhys, Forc
                   NewtonIntegrator, PyRunner)
 from yade import CemcdStressWall  # libcemcd_yade.so: the top wall's stress control (C++, no Python per step)
 
-SERIES_COLUMNS = ['step', 'time', 'stage', 'gamma', 'p_star', 'q_star', 'sxx', 'syy', 'sxy', 'eps_p', 'eps_q',
-                  'void_ratio', 'y_wall', 'x_wall', 'n_contacts', 'n_bonded', 'kappa', 'iterations']
+from series_csv import SERIES_COLUMNS  # noqa: E402,F401  (the standalone columns; re-exported)
 EXTRA_COLUMNS = ['syx', 'coordination', 'kinetic_energy', 'sigma_star', 'v_wall', 'wall_force_y', 'mean_overlap_d',
                  'max_overlap_d']
 

@@ -14,16 +14,16 @@ builds scenes, loops O.step() and writes the standalone program's series.csv
 columns.
 """
 import json
-import math
 import os
+import sys
 
 import yade
 from yade import O, utils
 from yade import CemcdEngine, CemcdMat  # provided by libcemcd_yade.so
 
-# The columns of the standalone program's series.csv (SPEC section 4), in order.
-SERIES_COLUMNS = ['step', 'time', 'stage', 'gamma', 'p_star', 'q_star', 'sxx', 'syy', 'sxy', 'eps_p', 'eps_q',
-                  'void_ratio', 'y_wall', 'x_wall', 'n_contacts', 'n_bonded', 'kappa', 'iterations']
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from series_csv import SERIES_COLUMNS, SeriesWriter, cell  # noqa: E402,F401  (re-exported)
+
 EXTRA_COLUMNS = ['syx', 'coordination', 'kinetic_energy', 'sigma_star', 'v_wall', 'wall_force_y', 'inertia_number']
 
 PROTOCOL_ROW_STEPS = 100   # as the standalone program: a row every 100 steps in aggregate/densify/confine
@@ -35,40 +35,14 @@ CEMENTED = dict(h=0.1, sigma_a=30e3, mu_s=0.3, mu_r=0.0167, delta_c=0.005, omega
 COHESIONLESS = dict(CEMENTED, h=0.0, sigma_a=0.0, mu_r=0.0)
 
 
-def cell(v):
-    """A CSV cell as the standalone program writes it (shortest round-trip text; NaN -> empty)."""
-    if isinstance(v, bool):
-        return '1' if v else '0'
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        if math.isnan(v):
-            return ''
-        t = repr(v)
-        return t[:-2] if t.endswith('.0') else t  # 0.0 -> '0', as fmt's {} writes it
-    return str(v)
-
-
-class Series:
-    """series.csv with the standalone columns (+ extra ones after them)."""
+class Series(SeriesWriter):
+    """series.csv with the standalone columns (+ the extra ones after them), a row per record(eng)."""
 
     def __init__(self, path, extra=True):
-        self.columns = SERIES_COLUMNS + (EXTRA_COLUMNS if extra else [])
-        d = os.path.dirname(os.path.abspath(path))
-        os.makedirs(d, exist_ok=True)
-        self.f = open(path, 'w')
-        self.f.write(','.join(self.columns) + '\n')
-        self.rows = []
+        super().__init__(path, EXTRA_COLUMNS if extra else ())
 
     def record(self, eng):
-        o = eng.observe()
-        self.f.write(','.join(cell(o[c]) for c in self.columns) + '\n')
-        self.f.flush()
-        self.rows.append(o)
-        return o
-
-    def close(self):
-        self.f.close()
+        return self.add(eng.observe())
 
 
 def walls_and_cell(width, bottom, top, thickness=0.01):

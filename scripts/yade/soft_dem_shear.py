@@ -31,16 +31,7 @@ from yade import O
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import cemcd_softdem as sd
-
-
-def cell(v):
-    if isinstance(v, bool):
-        return '1' if v else '0'
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return '' if math.isnan(v) else repr(v)
-    return str(v)
+from series_csv import SeriesWriter
 
 
 def steps(n):
@@ -50,17 +41,9 @@ def steps(n):
         O.step()
 
 
-class Rows:
-    def __init__(self, path):
-        self.columns = sd.SERIES_COLUMNS + sd.EXTRA_COLUMNS
-        self.f = open(path, 'w')
-        self.f.write(','.join(self.columns) + '\n')
-        self.rows = []
-
-    def add(self, o):
-        self.f.write(','.join(cell(o[c]) for c in self.columns) + '\n')
-        self.f.flush()
-        self.rows.append(o)
+def new_series(path):
+    """series.csv: the standalone columns, then the soft-DEM ones (overlaps)."""
+    return SeriesWriter(path, sd.EXTRA_COLUMNS)
 
 
 def run(packing, out, cohesionless=False, sigma_star=0.02, gamma_max=0.3, rate=0.01, kn=None, damping=0.2,
@@ -73,7 +56,7 @@ def run(packing, out, cohesionless=False, sigma_star=0.02, gamma_max=0.3, rate=0
     os.makedirs(out, exist_ok=True)
     S = sd.Scene(data['disks'], data['width'], data['bottom'], data['top'], law, density=rho,
                  d_mean=data['d_mean'], kn=kn, damping=damping, bonds=bonds, stress_scale=scale)
-    rows = Rows(os.path.join(out, 'series.csv'))
+    rows = new_series(os.path.join(out, "series.csv"))
     t0 = time.time()
     nb = S.bond_pairs()
     # --- confine
@@ -122,7 +105,7 @@ def run(packing, out, cohesionless=False, sigma_star=0.02, gamma_max=0.3, rate=0
             print(f'  [soft-dem shear] gamma = {o["gamma"]:.4f}, q* = {o["q_star"]:.4g}, p* = {o["p_star"]:.4g}, '
                   f'kappa = {o["kappa"]:.3g}, {time.time() - t1:.0f} s', flush=True)
     t2 = time.time()
-    rows.f.close()
+    rows.close()
     shear = [r for r in rows.rows if r['stage'] == 'shear']
     gf = 0.5 * gamma_max if gamma_from is None else gamma_from
     late = [r for r in shear if r['gamma'] >= gf]

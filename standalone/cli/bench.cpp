@@ -1,11 +1,8 @@
 // `cemcd bench`: times whole steps and NLGS sweeps on a generated dense,
 // fully bonded packing (paper's initial law: h = 0.1, sigma_a = 30 kPa,
 // mu_s = 0.3, mu_r = 0.0167), confined by a stress-controlled top wall.
-//
-// The packing: a triangular lattice of spacing <d> = 0.01 m with 15 % of its
-// sites left empty at random and radii 0.5 <d> (1 - 0.002 u), so every
-// neighbour pair is within delta_c and bonded (a dense, disordered, fully
-// cemented sample that needs no simulation to build, at any N).
+// The packing: lattice_packing() (cemcd/sample.hpp), a dense, disordered, fully
+// cemented sample that needs no simulation to build, at any N.
 #include "bench.hpp"
 
 #include <algorithm>
@@ -22,45 +19,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cemcd/measure.hpp"
+#include "cemcd/sample.hpp"
 #include "cemcd/world.hpp"
 
 namespace cemcd::cli {
-namespace {
 
-WorldDef bench_packing(long n, unsigned seed) {
-  const double a = 0.01;  // lattice spacing = mean diameter, m
-  const long sites = static_cast<long>(std::ceil(static_cast<double>(n) / 0.85));
-  const long ncol = std::max(8L, static_cast<long>(std::lround(std::sqrt(sites * std::sqrt(3.0) / 2.0))));
-  const long nrow = (sites + ncol - 1) / ncol;
-  const double dy = a * std::sqrt(3.0) / 2.0;
-  std::vector<long> site(static_cast<std::size_t>(ncol * nrow));
-  for (std::size_t k = 0; k < site.size(); ++k) site[k] = static_cast<long>(k);
-  std::mt19937_64 rng(seed);
-  std::shuffle(site.begin(), site.end(), rng);
-  site.resize(static_cast<std::size_t>(n));
-  std::sort(site.begin(), site.end());
-  WorldDef def;
-  def.periodic_width = ncol * a;
-  def.bottom_wall = 0.0;
-  def.top_wall = 0.5 * a + (nrow - 1) * dy + 0.5 * a;
-  def.bonded_law = ContactLaw{0.1, 30e3, 0.3, 0.0167};
-  def.unbonded_law = ContactLaw{0.0, 0.0, 0.3, 0.0};
-  def.kinetics.creation = BondCreation::Touching;
-  def.solver.dt = 1e-3;
-  def.solver.tol = 1e-4;
-  def.solver.tol_max = 1e-2;
-  def.solver.max_iter = 1000;
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (long s : site) {
-    const long row = s / ncol, col = s % ncol;
-    DiskDef d;
-    d.x = (col + 0.5 * (row % 2)) * a;
-    d.y = 0.5 * a + row * dy;
-    d.r = 0.5 * a * (1.0 - 0.002 * u(rng));
-    def.disks.push_back(d);
-  }
-  return def;
-}
+namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -110,7 +74,7 @@ int run_bench(const BenchOptions& o) {
     return 2;
   }
   auto t0 = std::chrono::steady_clock::now();
-  World world(bench_packing(o.disks, o.seed));
+  World world(lattice_packing(o.disks, o.seed));
   const double build_s = seconds_since(t0);
   const long build_peak = peak_rss_bytes();
   const bool peak_reset = reset_peak_rss();

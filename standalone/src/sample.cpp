@@ -1,7 +1,9 @@
 #include "cemcd/sample.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <random>
 #include <vector>
 
 namespace cemcd {
@@ -53,5 +55,41 @@ void generate_sample(const SampleDef& sd, WorldDef& def) {
     d.vy -= py / mass;
   }
 }
+
+WorldDef lattice_packing(long n, unsigned seed) {
+  const double a = 0.01;  // lattice spacing = mean diameter, m
+  const long sites = static_cast<long>(std::ceil(static_cast<double>(n) / 0.85));
+  const long ncol = std::max(8L, static_cast<long>(std::lround(std::sqrt(sites * std::sqrt(3.0) / 2.0))));
+  const long nrow = (sites + ncol - 1) / ncol;
+  const double dy = a * std::sqrt(3.0) / 2.0;
+  std::vector<long> site(static_cast<std::size_t>(ncol * nrow));
+  for (std::size_t k = 0; k < site.size(); ++k) site[k] = static_cast<long>(k);
+  std::mt19937_64 rng(seed);
+  std::shuffle(site.begin(), site.end(), rng);
+  site.resize(static_cast<std::size_t>(n));
+  std::sort(site.begin(), site.end());
+  WorldDef def;
+  def.periodic_width = ncol * a;
+  def.bottom_wall = 0.0;
+  def.top_wall = 0.5 * a + (nrow - 1) * dy + 0.5 * a;
+  def.bonded_law = ContactLaw{0.1, 30e3, 0.3, 0.0167};
+  def.unbonded_law = ContactLaw{0.0, 0.0, 0.3, 0.0};
+  def.kinetics.creation = BondCreation::Touching;
+  def.solver.dt = 1e-3;
+  def.solver.tol = 1e-4;
+  def.solver.tol_max = 1e-2;
+  def.solver.max_iter = 1000;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (long s : site) {
+    const long row = s / ncol, col = s % ncol;
+    DiskDef d;
+    d.x = (col + 0.5 * (row % 2)) * a;
+    d.y = 0.5 * a + row * dy;
+    d.r = 0.5 * a * (1.0 - 0.002 * u(rng));
+    def.disks.push_back(d);
+  }
+  return def;
+}
+
 
 }  // namespace cemcd

@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <random>
 
+#include "cemcd/sample.hpp"
 #include "cemcd/world.hpp"
 #include "nlgs.hpp"
 
@@ -14,32 +14,13 @@ using namespace cemcd::detail;
 
 namespace {
 
-// A small dense, fully bonded packing confined by the top wall (as `cemcd bench`).
-WorldDef packing(int ncol, int nrow, unsigned seed) {
-  const double a = 0.01, dy = a * std::sqrt(3.0) / 2.0;
-  WorldDef def;
-  def.periodic_width = ncol * a;
-  def.bottom_wall = 0.0;
-  def.top_wall = 0.5 * a + (nrow - 1) * dy + 0.5 * a;
-  def.bonded_law = ContactLaw{0.1, 30e3, 0.3, 0.0167};
-  def.unbonded_law = ContactLaw{0.0, 0.0, 0.3, 0.0};
-  def.kinetics.creation = BondCreation::Touching;
-  def.solver.dt = 1e-3;
+// A small dense, fully bonded packing confined by the top wall (as `cemcd bench`),
+// solved to a tighter tolerance with a cap, so that a sweep copy's bits matter.
+WorldDef packing(long n, unsigned seed) {
+  WorldDef def = lattice_packing(n, seed);
   def.solver.tol = 1e-6;
   def.solver.tol_max = 1e-4;
   def.solver.max_iter = 200;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int row = 0; row < nrow; ++row)
-    for (int col = 0; col < ncol; ++col) {
-      if (u(rng) < 0.15) continue;
-      DiskDef d;
-      d.x = (col + 0.5 * (row % 2)) * a;
-      d.y = 0.5 * a + row * dy;
-      d.r = 0.5 * a * (1.0 - 0.002 * u(rng));
-      d.vx = 0.01 * (u(rng) - 0.5);
-      def.disks.push_back(d);
-    }
   return def;
 }
 
@@ -58,7 +39,7 @@ TEST(SolverArrays, RecordsAreOneCacheLine) {
 }
 
 TEST(SolverArrays, ContactListIsAllocatedToSize) {
-  World w(packing(16, 12, 1));
+  World w(packing(160, 1));
   EXPECT_GT(w.state().contacts.size(), 300u);
   EXPECT_EQ(w.state().contacts.capacity(), w.state().contacts.size());
   EXPECT_EQ(w.state().disks.x.capacity(), w.state().disks.size());
@@ -66,7 +47,7 @@ TEST(SolverArrays, ContactListIsAllocatedToSize) {
 }
 
 TEST(SolverArrays, BothSweepCopiesGiveTheSameBits) {
-  World w(packing(16, 12, 2));
+  World w(packing(160, 2));
   w.set_top_wall_stress(300.0);
   for (int k = 0; k < 3; ++k) w.step();
   for (double relax : {1.0, 1.6}) {

@@ -27,6 +27,18 @@ struct SampleDef {
 // rest). Fills def.disks, periodic_width, bottom_wall, top_wall.
 void generate_sample(const SampleDef& sample, WorldDef& def);
 
+// The benchmark's sample (`cemcd bench`, also the unit tests'): a dense,
+// disordered, fully bonded packing of n disks, built without simulation at
+// any n: a triangular lattice of spacing <d> = 0.01 m with 15 % of its sites
+// left empty at random and radii 0.5 <d> (1 - 0.002 u), so every neighbour
+// pair is within delta_c; periodic in x between a bottom and a top wall
+// touching the first and last rows; the paper's initial law (h = 0.1,
+// sigma_a = 30 kPa, mu_s = 0.3, mu_r = 0.0167), bonds on touching pairs;
+// solver dt 1e-3 s, tol 1e-4, tol_max 1e-2, max_iter 1000. The draw uses
+// std::mt19937_64 and std::shuffle (the same sample for the same seed with
+// one standard library).
+WorldDef lattice_packing(long n, unsigned seed);
+
 // A portable uniform draw in [0, 1) from a 64-bit generator state
 // (splitmix64): the same numbers on every platform and standard library.
 struct Random {

@@ -1,0 +1,86 @@
+"""scripts/studies/run_studies.py's Runner: what it re-runs. A fake `cemcd`
+(a shell script that writes summary.json and series.csv and logs its call)
+stands in for the program, so this is fast and checks only the bookkeeping:
+a finished run is skipped; a changed case re-runs it and every run that starts
+from it; results without series.csv (a fresh clone: only the summaries are
+committed) are re-run; runs finished before fingerprints existed are adopted
+unless their case is newer."""
+import os
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts" / "studies"))
+
+import studies  # noqa: E402
+from run_studies import Runner  # noqa: E402
+
+FAKE = """#!/bin/sh
+# fake cemcd: run CASE --out DIR [--resume]
+echo "$(basename "$2" .toml)" >> "$(dirname "$0")/calls.txt"
+mkdir -p "$4"
+echo '{}' > "$4/summary.json"
+echo 'step' > "$4/series.csv"
+"""
+
+
+def make_study(tmp_path):
+    fake = tmp_path / "cemcd"
+    fake.write_text(FAKE)
+    fake.chmod(0o755)
+    out = tmp_path / "study"
+    (out / "cases").mkdir(parents=True)
+    for name, v in (("src", 1), ("test", 2), ("other", 3)):
+        (out / "cases" / f"{name}.toml").write_text(f"# {name}\nx = {v}\n")
+    runs = [studies.Run("src", "samples", {}), studies.Run("test", "k0", {}, ["src"]),
+            studies.Run("other", "k0", {})]
+    deps = {r.name: r.deps for r in runs}
+    return fake, out, runs, deps
+
+
+def calls(tmp_path):
+    f = tmp_path / "calls.txt"
+    names = f.read_text().split() if f.exists() else []
+    f.unlink(missing_ok=True)
+    return sorted(names)
+
+
+def test_reruns_what_changed_and_what_starts_from_it(tmp_path):
+    fake, out, runs, deps = make_study(tmp_path)
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    assert calls(tmp_path) == ["other", "src", "test"]
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    assert calls(tmp_path) == []  # all done with the same cases
+    (out / "cases" / "src.toml").write_text("# src\nx = 10\n")
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    assert calls(tmp_path) == ["src", "test"]  # the changed one and the one that starts from it
+    (out / "cases" / "test.toml").write_text("# test\nx = 20\n")
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    assert calls(tmp_path) == ["test"]
+
+
+def test_summary_without_series_is_rerun(tmp_path):
+    fake, out, runs, deps = make_study(tmp_path)
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    calls(tmp_path)
+    (out / "runs" / "other" / "series.csv").unlink()
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    assert calls(tmp_path) == ["other"]
+
+
+def test_results_from_before_fingerprints(tmp_path):
+    fake, out, runs, deps = make_study(tmp_path)
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    calls(tmp_path)
+    for r in runs:
+        (out / "runs" / r.name / "study.fingerprint").unlink()
+    # adopted: cases not newer than the summaries
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    assert calls(tmp_path) == []
+    for r in runs:
+        (out / "runs" / r.name / "study.fingerprint").unlink()
+    # a case edited after its run: re-run, and what starts from it
+    t = (out / "runs" / "src" / "summary.json").stat().st_mtime
+    os.utime(out / "cases" / "src.toml", (t + 10, t + 10))
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    assert calls(tmp_path) == ["src", "test"]
