@@ -1,5 +1,7 @@
 #include "progress.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace cemcd::cli {
@@ -18,6 +20,7 @@ void Progress::update(const std::string& stage_label, const ProgressPoint& at) {
     ref_time_ = now;
     ref_step_ = at.stage_step;
     ref_gamma_ = at.gamma.value_or(0.0);
+    ref_sim_time_ = at.time_s;
   }
   const double since_last = std::chrono::duration<double>(now - last_).count();
   if (since_last < interval_s_) return;
@@ -32,11 +35,16 @@ void Progress::update(const std::string& stage_label, const ProgressPoint& at) {
   } else if (at.stage_steps && at.stage_step > ref_step_ && span > 0.0) {
     left = fmt::format("~{:.0f} s left in this stage", span / static_cast<double>(at.stage_step - ref_step_) *
                                                             static_cast<double>(*at.stage_steps - at.stage_step));
+  } else if (at.time_limit_s && span > 0.0 && at.time_s > ref_sim_time_) {
+    const double rate = (at.time_s - ref_sim_time_) / span;  // simulated s per s of wall clock
+    left = fmt::format("at most ~{:.0f} s left in this stage (max_time; less at its criterion)",
+                       std::max(0.0, *at.time_limit_s - at.time_s) / rate);
   }
   last_ = now;
   ref_time_ = now;
   ref_step_ = at.stage_step;
   ref_gamma_ = at.gamma.value_or(0.0);
+  ref_sim_time_ = at.time_s;
   const std::string of = at.stage_steps ? fmt::format("/{}", *at.stage_steps) : std::string();
   const std::string gamma =
       at.gamma ? fmt::format(", gamma = {:.4f}/{:g}", *at.gamma, at.gamma_max) : std::string();

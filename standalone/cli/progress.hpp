@@ -3,8 +3,9 @@
 // simulated time, NLGS sweeps of the last step, wall-clock time elapsed and
 // left. Time left: for a shear stage from the rate of gamma over the last
 // interval (to gamma_max), for a "steps" stage from the rate of steps over
-// the last interval; for the other stages it is unknown (their end is a
-// criterion), and the line shows the elapsed time only.
+// the last interval; for the other stages (their end is a criterion) an upper
+// bound where they have a max_time (at the rate of simulated time over the
+// last interval), else unknown.
 // Wall-clock figures go to this line only, never into the result files.
 #pragma once
 
@@ -22,7 +23,8 @@ struct ProgressPoint {
   std::optional<std::int64_t> stage_steps;  // planned steps of the stage ("steps")
   std::optional<double> gamma;              // shear: the stage's gamma ...
   double gamma_max = 0.0;                   // ... and where it stops
-  double time_s = 0.0;                      // simulated time
+  double time_s = 0.0;                      // simulated time, s
+  std::optional<double> time_limit_s;       // simulated time at which max_time stops the stage, s
   int iterations = 0;                       // NLGS sweeps of the last step
 };
 
@@ -47,6 +49,7 @@ class Progress {
   Clock::time_point ref_time_;
   std::int64_t ref_step_ = 0;
   double ref_gamma_ = 0.0;
+  double ref_sim_time_ = 0.0;
 };
 
 }  // namespace cemcd::cli
