@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main command: installs what is needed and builds (scripts/setup.sh), then
 # runs the small-scale studies of the paper (Figs. 8-19 and a convergence
-# study; about 45-50 min on 2 free cores, measured: README) into results/small/, with the figures and
+# study; 40-60 min on 2 cores, measured: README) into results/small/, with the figures and
 # results/small/report.md. Resumable: run it again after an interruption.
 # Usage: scripts/run_main.sh [extra run_studies.py options, e.g. --jobs 4]
 set -euo pipefail
