@@ -45,42 +45,39 @@ def calls(tmp_path):
     return sorted(names)
 
 
+def run(tmp_path, fake, out, runs, deps):
+    """One invocation of the study: the runs it started."""
+    assert Runner(fake, out, 2, deps).run_all(runs)
+    return calls(tmp_path)
+
+
 def test_reruns_what_changed_and_what_starts_from_it(tmp_path):
     fake, out, runs, deps = make_study(tmp_path)
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    assert calls(tmp_path) == ["other", "src", "test"]
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    assert calls(tmp_path) == []  # all done with the same cases
+    assert run(tmp_path, fake, out, runs, deps) == ["other", "src", "test"]
+    assert run(tmp_path, fake, out, runs, deps) == []  # all done with the same cases
     (out / "cases" / "src.toml").write_text("# src\nx = 10\n")
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    assert calls(tmp_path) == ["src", "test"]  # the changed one and the one that starts from it
+    assert run(tmp_path, fake, out, runs, deps) == ["src", "test"]  # the changed one and the one that starts from it
     (out / "cases" / "test.toml").write_text("# test\nx = 20\n")
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    assert calls(tmp_path) == ["test"]
+    assert run(tmp_path, fake, out, runs, deps) == ["test"]
 
 
 def test_summary_without_series_is_rerun(tmp_path):
     fake, out, runs, deps = make_study(tmp_path)
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    calls(tmp_path)
+    run(tmp_path, fake, out, runs, deps)
     (out / "runs" / "other" / "series.csv").unlink()
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    assert calls(tmp_path) == ["other"]
+    assert run(tmp_path, fake, out, runs, deps) == ["other"]
 
 
 def test_results_from_before_fingerprints(tmp_path):
     fake, out, runs, deps = make_study(tmp_path)
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    calls(tmp_path)
+    run(tmp_path, fake, out, runs, deps)
     for r in runs:
         (out / "runs" / r.name / "study.fingerprint").unlink()
     # adopted: cases not newer than the summaries
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    assert calls(tmp_path) == []
+    assert run(tmp_path, fake, out, runs, deps) == []
     for r in runs:
         (out / "runs" / r.name / "study.fingerprint").unlink()
     # a case edited after its run: re-run, and what starts from it
     t = (out / "runs" / "src" / "summary.json").stat().st_mtime
     os.utime(out / "cases" / "src.toml", (t + 10, t + 10))
-    assert Runner(fake, out, 2, deps).run_all(runs)
-    assert calls(tmp_path) == ["src", "test"]
+    assert run(tmp_path, fake, out, runs, deps) == ["src", "test"]
