@@ -13,8 +13,9 @@ the case it has now, from the samples its sources have now (a fingerprint of
 its case text and its sources' fingerprints, runs/NAME/study.fingerprint), so
 a changed parameter re-runs that run and everything that starts from it; one
 with a checkpoint of the same fingerprint is continued with --resume; so
-re-running the same command after an interruption continues the study. The wall time of every run is kept in
-OUT/timings.json (a skipped run keeps the time it was measured with).
+re-running the same command after an interruption continues the study. The
+wall time of every run is kept in OUT/timings.json (a skipped run keeps the
+time it was measured with).
 """
 from __future__ import annotations
 
@@ -59,11 +60,16 @@ class Runner:
             self._fp[name] = h.hexdigest()
         return self._fp[name]
 
+    def complete(self, name: str) -> bool:
+        """The run's results are all there (a fresh clone has only the committed summaries)."""
+        d = self.out / "runs" / name
+        return (d / "summary.json").exists() and (d / "series.csv").exists()
+
     def done(self, name: str) -> bool:
         d = self.out / "runs" / name
         summary = d / "summary.json"
-        if not summary.exists() or not (d / "series.csv").exists():
-            return False  # e.g. a fresh clone: only the summaries of the reference results are committed
+        if not self.complete(name):
+            return False
         stamp = d / "study.fingerprint"
         if stamp.exists():
             return stamp.read_text().strip() == self.fingerprint(name)
@@ -105,11 +111,10 @@ class Runner:
 
     def finished(self, name: str) -> bool:
         """After a run exited 0: its results are complete (then they carry its fingerprint)."""
-        d = self.out / "runs" / name
-        if (d / "summary.json").exists() and (d / "series.csv").exists():
-            (d / "study.fingerprint").write_text(self.fingerprint(name) + "\n")
-            return True
-        return False
+        if not self.complete(name):
+            return False
+        (self.out / "runs" / name / "study.fingerprint").write_text(self.fingerprint(name) + "\n")
+        return True
 
     def save_timings(self) -> None:
         self.timings_path.write_text(json.dumps(self.timings, indent=1, sort_keys=True) + "\n")
@@ -226,9 +231,10 @@ def main(argv=None) -> int:
     ap.add_argument("--no-report", action="store_true", help="skip the plots and the report")
     a = ap.parse_args(argv)
     out = (a.out or ROOT / "results" / a.scale).resolve()
-    runs = studies.select(studies.build_runs(a.scale), a.only)
+    all_runs = studies.build_runs(a.scale)
+    runs = studies.select(all_runs, a.only)
     out.mkdir(parents=True, exist_ok=True)
-    studies.write_cases(studies.build_runs(a.scale), out, a.scale)  # all cases and the full manifest
+    studies.write_cases(all_runs, out, a.scale)  # all cases and the full manifest
     log(f"study '{a.scale}': {len(runs)} runs, cases in {out / 'cases'}, --jobs {a.jobs}")
     ok = True
     if not a.no_run:
@@ -236,8 +242,7 @@ def main(argv=None) -> int:
             print(f"run_studies: no cemcd binary at {a.cemcd} (build first: scripts/setup.sh)", file=sys.stderr)
             return 1
         t0 = time.time()
-        deps = {r.name: r.deps for r in studies.build_runs(a.scale)}
-        ok = Runner(a.cemcd, out, a.jobs, deps).run_all(runs)
+        ok = Runner(a.cemcd, out, a.jobs, {r.name: r.deps for r in all_runs}).run_all(runs)
         log(f"runs finished in {time.time() - t0:.1f} s")
     if not a.no_report:
         import plots

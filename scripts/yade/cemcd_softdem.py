@@ -80,7 +80,7 @@ from yade import (Bo1_Box_Aabb, Bo1_Sphere_Aabb, CohFrictMat, CohFrictPhys, Forc
                   NewtonIntegrator, PyRunner)
 from yade import CemcdStressWall  # libcemcd_yade.so: the top wall's stress control (C++, no Python per step)
 
-from series_csv import SERIES_COLUMNS  # noqa: E402,F401  (the standalone columns; re-exported)
+# series.csv: the standalone columns (series_csv.SERIES_COLUMNS), then these.
 EXTRA_COLUMNS = ['syx', 'coordination', 'kinetic_energy', 'sigma_star', 'v_wall', 'wall_force_y', 'mean_overlap_d',
                  'max_overlap_d']
 

@@ -22,7 +22,7 @@ from yade import O, utils
 from yade import CemcdEngine, CemcdMat  # provided by libcemcd_yade.so
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from series_csv import SERIES_COLUMNS, SeriesWriter, cell  # noqa: E402,F401  (re-exported)
+from series_csv import SeriesWriter  # noqa: E402
 
 EXTRA_COLUMNS = ['syx', 'coordination', 'kinetic_energy', 'sigma_star', 'v_wall', 'wall_force_y', 'inertia_number']
 

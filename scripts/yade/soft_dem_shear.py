@@ -41,11 +41,6 @@ def steps(n):
         O.step()
 
 
-def new_series(path):
-    """series.csv: the standalone columns, then the soft-DEM ones (overlaps)."""
-    return SeriesWriter(path, sd.EXTRA_COLUMNS)
-
-
 def run(packing, out, cohesionless=False, sigma_star=0.02, gamma_max=0.3, rate=0.01, kn=None, damping=0.2,
         max_time=200.0, speed_tol=1e-3, force_tol=1e-2, window=5, check_every=20, gamma_from=None,
         progress=True, bonds='omega', row_gamma=0.005):
@@ -56,7 +51,7 @@ def run(packing, out, cohesionless=False, sigma_star=0.02, gamma_max=0.3, rate=0
     os.makedirs(out, exist_ok=True)
     S = sd.Scene(data['disks'], data['width'], data['bottom'], data['top'], law, density=rho,
                  d_mean=data['d_mean'], kn=kn, damping=damping, bonds=bonds, stress_scale=scale)
-    rows = new_series(os.path.join(out, "series.csv"))
+    rows = SeriesWriter(os.path.join(out, 'series.csv'), sd.EXTRA_COLUMNS)  # + the overlaps
     t0 = time.time()
     nb = S.bond_pairs()
     # --- confine

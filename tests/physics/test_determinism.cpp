@@ -6,6 +6,7 @@
 #include <random>
 
 #include "helpers.hpp"
+#include "same_bits.hpp"
 
 using namespace cemcd;
 using namespace cemcd::test;
@@ -35,11 +36,6 @@ WorldDef settling_box(unsigned seed) {
       def.disks.push_back(d);
     }
   return def;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 }  // namespace

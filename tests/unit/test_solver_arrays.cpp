@@ -3,13 +3,13 @@
 // instruction-set copies of the sweep giving the same bits.
 #include <gtest/gtest.h>
 
-#include <cstring>
-
 #include "cemcd/sample.hpp"
 #include "cemcd/world.hpp"
 #include "nlgs.hpp"
+#include "same_bits.hpp"
 
 using namespace cemcd;
+using cemcd::test::same_bits;
 using namespace cemcd::detail;
 
 namespace {
@@ -22,11 +22,6 @@ WorldDef packing(long n, unsigned seed) {
   def.solver.tol_max = 1e-4;
   def.solver.max_iter = 200;
   return def;
-}
-
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
 }  // namespace
