@@ -303,7 +303,7 @@ def section_convergence(st, R, L):
     C = st.manifest["params"]["conv"]
     L.append(f"- {C['n']} disks, confine + shear at sigma* = {C['sigma']} to gamma = {C['gamma_max']}; shear "
              f"(step_fraction, tol) in {C['settings']} (dt = step_fraction <d> / v_wall; tol_max = 100 tol, "
-             f"max_iter as the tests), one change at a time from the studies' own setting {C['base']}; seeds {C['seeds']} "
+             f"max_iter and extrapolate as the tests), one change at a time from the studies' own setting {C['base']}; seeds {C['seeds']} "
              "(each its own aggregated + densified sample). "
              "The paper states neither dt nor the tolerance.")
     h, rows = plots.data_convergence(st)

@@ -23,7 +23,10 @@ STRESS_SCALE, DENSITY, D_MEAN = 3000.0, 2600.0, 0.01  # the defaults of cemcd (P
 # collapses (e 0.65 -> 0.40 at 1e-4, stays at 0.67 at 1e-5) and a cohesionless one shows a spurious
 # shear strength (q*/p* 0.33 at 1e-4, 0.25 at 1e-5, 0.26 for YADE's soft DEM). See results/small_tol1e-4.
 CONSTRUCTION_SOLVER = {"tol": 1e-3, "tol_max": 1e-1, "max_iter": 300}
-TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000}
+# The tests follow the NLGS drift (solver.extrapolate, README "Solver settings"): measured on the
+# 1,024-disk shear at sigma* = 0.02, 342 sweeps per step against 1,373 and 5 steps at the sweep cap against
+# 142, the velocities of a step as close to a 100,000-sweep solution as the plain NLGS's.
+TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000, "extrapolate": 200.0}
 
 # The cohesionless reference material: no cement (h = sigma_a = 0), no rolling
 # friction, in all three law tables; stress_scale stays at its default 3 kPa.
@@ -238,7 +241,8 @@ def build_runs(scale: str) -> list[Run]:
         runs.append(Run(src, "conv_sample", case, [], {"material": "cem", "seed": seed}))
         for f, tol in C["settings"]:
             name = f"conv_seed{seed}_sf{f:g}_tol{tol:g}"
-            solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"]}
+            solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"],
+                      "extrapolate": TEST_SOLVER["extrapolate"]}
             stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
             runs.append(Run(name, "conv", _from_case(src, "cem", stages, solver), [src],
                             {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,

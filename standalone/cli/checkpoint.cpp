@@ -30,7 +30,7 @@ static_assert(sizeof(Vec2) == 16);
 static_assert(sizeof(Wall) == 48);
 static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 56);
+static_assert(sizeof(SolverSettings) == 64);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
@@ -55,6 +55,7 @@ template <class A> void fields(A& a, ContactLaw& l) { a(l.h); a(l.sigma_a); a(l.
 template <class A> void fields(A& a, BondKinetics& k) { a(k.delta_c); a(k.omega); a(k.creation); }
 template <class A> void fields(A& a, SolverSettings& s) {
   a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin); a(s.creep_correction);
+  if (a.version() >= 5) a(s.extrapolate);  // version 4: plain NLGS (0)
 }
 template <class A> void fields(A& a, SolverBody& b) {
   a(b.vx); a(b.vy); a(b.w); a(b.imx); a(b.imy); a(b.iI); a(b.r);
@@ -129,6 +130,7 @@ class Saver {
     }
   }
   ByteWriter& writer() { return w_; }
+  std::uint32_t version() const { return kCheckpointVersion; }
 
  private:
   ByteWriter w_;
@@ -136,7 +138,8 @@ class Saver {
 
 class Loader {
  public:
-  explicit Loader(ByteReader& r) : r_(r) {}
+  Loader(ByteReader& r, std::uint32_t version) : r_(r), version_(version) {}
+  std::uint32_t version() const { return version_; }
   template <class T>
   void operator()(T& v) {
     if constexpr (std::is_same_v<T, bool>) {
@@ -171,6 +174,7 @@ class Loader {
 
  private:
   ByteReader& r_;
+  std::uint32_t version_;
 };
 
 }  // namespace
@@ -206,9 +210,9 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
   try {
     ByteReader head(bytes, sizeof kMagic, header);
     const auto version = head.get<std::uint32_t>();
-    if (version != kCheckpointVersion)
-      throw CheckpointError(fmt::format("checkpoint format version {}, this cemcd reads version {}", version,
-                                        kCheckpointVersion));
+    if (version != kCheckpointVersion && version != kOldestReadable)
+      throw CheckpointError(fmt::format("checkpoint format version {}, this cemcd reads versions {} to {}",
+                                        version, kOldestReadable, kCheckpointVersion));
     if (head.get<std::uint32_t>() != kByteOrder)
       throw CheckpointError("the checkpoint was written on a machine of another byte order");
     Checkpoint c;
@@ -218,7 +222,7 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
         std::memcmp(bytes.data() + header + size, kTrailer, sizeof kTrailer) != 0)
       throw CheckpointError("the checkpoint is truncated or has trailing bytes");
     ByteReader body(bytes, header, header + size);
-    Loader load(body);
+    Loader load(body, version);
     load(c.world);
     load(c.book);
     if (!body.at_end()) throw CheckpointError("the checkpoint holds more than its format (damaged?)");

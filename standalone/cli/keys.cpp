@@ -200,6 +200,9 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, positive(), {}, {},
        "NLGS over-relaxation factor, in (0, 2); 1: plain Gauss-Seidel",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.relax = number(v); }});
+  add({"solver", "extrapolate", T::Number, "sweeps", show(solver.extrapolate), false, non_negative(), {}, {},
+       "largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (README: Solver settings)",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.extrapolate = number(v); }});
   add({"solver", "verlet_margin", T::Number, "dimensionless", show(solver.verlet_margin), false,
        positive(), {}, {}, "neighbour-list margin / smallest diameter",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.verlet_margin = number(v); }});

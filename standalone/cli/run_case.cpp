@@ -122,6 +122,9 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
     if (def.start) {
       world_holder.emplace(world_from_start(def));
       book.protocol = def.start->protocol;
+      // The case's own creep correction, not the sample's (world_from_start
+      // set the case's solver; the first stage saves it again).
+      book.protocol.creep_saved = false;
     } else {
       world_holder.emplace(def.world);  // throws InputError (overlaps, disks outside walls, ...)
     }

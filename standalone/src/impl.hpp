@@ -5,6 +5,7 @@
 
 #include "cemcd/world.hpp"
 #include "constraints.hpp"
+#include "extrapolate.hpp"
 
 namespace cemcd {
 
@@ -12,6 +13,10 @@ struct World::Impl {
   WorldState s;
   // scratch, derived from s (never saved)
   std::vector<detail::Constraint> constraints;
+  // solver.extrapolate > 0: the free velocities of the step (the velocities
+  // are rebuilt from them after a move along the drift) and the drift.
+  std::vector<SolverBody> free_bodies;
+  detail::DriftState drift;
   StepReport report;
   double top_wall_force_y = 0.0;  // N/m, last step
   bool neighbours_valid = false;  // false: rebuild before the next solve

@@ -6,6 +6,7 @@
 
 #include "bonds.hpp"
 #include "detect.hpp"
+#include "extrapolate.hpp"
 #include "geometry.hpp"
 #include "impl.hpp"
 #include "integrate.hpp"
@@ -32,6 +33,8 @@ StepReport World::step() {
 
   // 2. free velocities, 3. prepare, 4. warm start
   detail::free_velocities(s);
+  const bool follow = st.extrapolate > 0.0;
+  if (follow) m.free_bodies = s.disks.solver;
   detail::prepare(s, m.constraints);
   detail::warm_start(s, m.constraints, s.disks.solver);
   const detail::SolveLaws laws = detail::solve_laws(s);
@@ -41,6 +44,7 @@ StepReport World::step() {
   if (n_active == 0) {
     rep.converged = true;
   }
+  if (follow) detail::drift_begin(m.drift, s.contacts.size());
   while (!rep.converged && rep.iterations < st.max_iter) {
     detail::sweep(s.contacts, m.constraints, s.disks.solver, laws, st.relax);
     ++rep.iterations;
@@ -55,8 +59,17 @@ StepReport World::step() {
       rep.n_roll = r.roll;
       rep.converged = r.qm <= st.tol && r.max <= st.tol_max;
     }
+    if (follow && !rep.converged &&
+        detail::follow_drift(m.drift, rep.iterations, s.contacts, m.constraints, laws, st.extrapolate)) {
+      s.disks.solver = m.free_bodies;  // velocities consistent with the moved impulses
+      detail::warm_start(s, m.constraints, s.disks.solver);
+    }
   }
   if (!rep.converged) ++s.counters.unconverged_steps;
+  if (follow) {
+    rep.drift_moves = m.drift.moves;
+    rep.drift_sweeps = m.drift.sweeps_skipped;
+  }
   rep.n_constraints = static_cast<int>(n_active);
 
   // 6. store: the impulses are already in the contacts (those outside the

@@ -67,6 +67,8 @@ void check_definition(const WorldDef& def) {
           "got " + num(s.relax) + ", expected an over-relaxation factor in (0, 2)");
   require(std::isfinite(s.creep_correction) && s.creep_correction >= 0.0 && s.creep_correction <= 1.0,
           "solver.creep_correction", "got " + num(s.creep_correction) + ", expected a fraction in [0, 1]");
+  require(std::isfinite(s.extrapolate) && s.extrapolate >= 0.0, "solver.extrapolate",
+          "got " + num(s.extrapolate) + ", expected the largest move along an NLGS drift in sweeps, >= 0 (0: off)");
   require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
           "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
 

@@ -136,6 +136,39 @@ TEST_F(SampleFrom, AbsolutePathAndResumeGiveTheSameResults) {
   EXPECT_EQ(read_text(dir() / "parts.out" / "series.csv"), read_text(dir() / "whole.out" / "series.csv"));
 }
 
+TEST_F(SampleFrom, TheCaseOwnSolverSettingsApply) {
+  // The source ran with the default creep correction (0.2); a `from` case's
+  // own value must be the one its test stages use (it was the source's,
+  // whatever the case said), and so must its solver.extrapolate.
+  std::string text = test_case("src");
+  const std::string solver = "[solver]\nmax_iter = 300\n";
+  ASSERT_NE(text.find(solver), std::string::npos);
+  auto with = [&](const std::string& extra) {
+    std::string t = text;
+    t.replace(t.find(solver), solver.size(), solver + extra);
+    return t;
+  };
+  ASSERT_EQ(run("creep_default", with("")).status, 0);
+  ASSERT_EQ(run("creep_explicit", with("creep_correction = 0.2\n")).status, 0);
+  ASSERT_EQ(run("creep_one", with("creep_correction = 1.0\n")).status, 0);
+  ASSERT_EQ(run("drift", with("extrapolate = 200\n")).status, 0);
+  const std::string series = "series.csv";
+  EXPECT_EQ(read_text(dir() / "creep_explicit.out" / series), read_text(dir() / "creep_default.out" / series));
+  EXPECT_NE(read_text(dir() / "creep_one.out" / series), read_text(dir() / "creep_default.out" / series));
+  EXPECT_NE(read_text(dir() / "drift.out" / series), read_text(dir() / "creep_default.out" / series));
+}
+
+TEST_F(SampleFrom, ReadsAVersion4Checkpoint) {
+  // tests/cli/cases/v4_sample: written before solver.extrapolate (format 4).
+  const fs::path v4 = fs::path(CEMCD_SOURCE_DIR) / "tests" / "cli" / "cases" / "v4_sample";
+  ASSERT_TRUE(fs::exists(v4 / "checkpoint.bin"));
+  const RunResult r = run("from_v4", test_case(v4.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json s = summary_of(dir() / "from_v4.out");
+  EXPECT_EQ(s["disks"]["value"].get<int>(), 64);
+  EXPECT_TRUE(s["stages"][1]["criterion_met"].get<bool>());
+}
+
 TEST_F(SampleFrom, BadFromExits2NamingTheKey) {
   expect_rejected("missing", test_case("no_such_run"), "sample.from");
   fs::create_directories(dir() / "empty_run");

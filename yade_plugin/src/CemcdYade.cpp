@@ -256,6 +256,7 @@ void CemcdEngine::build()
 	def.solver.max_iter       = maxIter;
 	def.solver.check_every    = checkEvery;
 	def.solver.relax          = relax;
+	def.solver.extrapolate    = extrapolate;
 	def.solver.verlet_margin  = verletMargin;
 
 	try {
@@ -349,6 +350,7 @@ void CemcdEngine::applyControls()
 	st.max_iter              = maxIter;
 	st.check_every           = checkEvery;
 	st.relax                 = relax;
+	st.extrapolate           = extrapolate;
 	st.verlet_margin         = verletMargin;
 	if (!(st.dt > 0)) fail("O.dt must be > 0");
 	if (std::memcmp(&st, &s.solver, sizeof st) != 0) w.set_solver(st);

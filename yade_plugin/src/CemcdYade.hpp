@@ -149,6 +149,7 @@ public:
 		((int,maxIter,cemcd::SolverSettings{}.max_iter,,"NLGS sweeps per step at most"))
 		((int,checkEvery,cemcd::SolverSettings{}.check_every,,"NLGS sweeps between two convergence checks"))
 		((Real,relax,cemcd::SolverSettings{}.relax,,"NLGS over-relaxation factor in (0, 2)"))
+		((Real,extrapolate,cemcd::SolverSettings{}.extrapolate,,"largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (the studies use 200)"))
 		((Real,verletMargin,cemcd::SolverSettings{}.verlet_margin,,"neighbour-list margin / smallest diameter"))
 		((Real,stressScale,cemcd::ProtocolLaws{}.stress_scale,,"scale of sigma*, p*, q*, Pa (the paper's h*sigma_a = 3 kPa, also for the cohesionless reference)"))
 		((Real,dMean,cemcd::ProtocolLaws{}.d_mean,,"mean diameter <d>, m (time-step rule of the stages, inertia number)"))

@@ -64,6 +64,9 @@ struct SolverSettings {
   // Omega and the sample collapses spontaneously; 1 (full correction) heats
   // moving clusters. Dimensionless, in [0, 1].
   double creep_correction = 0.2;
+  // Following a steady drift of the NLGS (see src/extrapolate.hpp): the
+  // largest move along it, in sweeps of the drift; 0: plain NLGS. Sweeps.
+  double extrapolate = 0.0;
 };
 
 // One disk as given by a case file. Ids are the order of definition.

@@ -25,6 +25,8 @@ struct StepReport {
   int n_roll = 0;            // ... closed, rolling at the rolling bound (not sliding)
   int bonds_broken = 0;      // during this step
   int bonds_formed = 0;      // during this step
+  int drift_moves = 0;       // moves along a steady drift (solver.extrapolate)
+  double drift_sweeps = 0.0; // sweeps of the drift those moves stood for
 };
 
 // A contact as reported to the outside (contacts.csv).
