@@ -51,31 +51,35 @@ obs = cd.observe()
 print(f'  [settled] {obs["n_contacts"]} contacts, {obs["n_bonded"]} bonded, {obs["iterations"]} sweeps')
 check(obs['n_contacts'] > 40 and obs['n_bonded'] > 10, 'settled sample has contacts and bonds')
 
-# 2. forces against the velocity change
+# 2. forces against the velocity change (plain NLGS, then following its drift:
+#    the velocities rebuilt after a move must still be the impulses' exactly)
 def snapshot():
     # tuple(): YADE returns Vector3 attributes by reference
     return {i: (tuple(O.bodies[i].state.vel), O.bodies[i].state.angVel[2]) for i in cd.diskBodies}
 
-worst_f = worst_t = 0.0
-fscale = max(abs(c[4]) for c in cd.contactList())
-for step in range(5):
-    before = snapshot()
-    O.step()
-    after = snapshot()
-    for k, i in enumerate(cd.diskBodies):
-        b = O.bodies[i]
-        if not b.dynamic:
-            continue
-        m, I = b.state.mass, b.state.inertia[0]
-        dv = [(a - b) / O.dt for a, b in zip(after[i][0], before[i][0])]
-        f = O.forces.f(i)
-        worst_f = max(worst_f, abs(m * dv[0] - f[0]) / fscale, abs(m * (dv[1] - G) - f[1]) / fscale)
-        worst_t = max(worst_t, abs(I * (after[i][1] - before[i][1]) / O.dt - O.forces.t(i)[2]) / (fscale * 0.005))
-sx = sum(O.forces.f(b.id)[0] for b in O.bodies)
-sy = sum(O.forces.f(b.id)[1] for b in O.bodies)
-print(f'  [forces] largest |m dv/dt - F| / max fn = {worst_f:.2e}, torques {worst_t:.2e}, sum F = ({sx:.2e}, {sy:.2e})')
-check(worst_f < 1e-9 and worst_t < 1e-9, 'O.forces equal the velocity changes (Newton, 1e-9)')
-check(abs(sx) < 1e-9 * fscale and abs(sy) < 1e-9 * fscale * len(cd.diskBodies), 'forces on disks and walls sum to zero')
+for follow in (0.0, 200.0):
+    cd.extrapolate = follow
+    worst_f = worst_t = 0.0
+    fscale = max(abs(c[4]) for c in cd.contactList())
+    for step in range(5):
+        before = snapshot()
+        O.step()
+        after = snapshot()
+        for k, i in enumerate(cd.diskBodies):
+            b = O.bodies[i]
+            if not b.dynamic:
+                continue
+            m, I = b.state.mass, b.state.inertia[0]
+            dv = [(a - b) / O.dt for a, b in zip(after[i][0], before[i][0])]
+            f = O.forces.f(i)
+            worst_f = max(worst_f, abs(m * dv[0] - f[0]) / fscale, abs(m * (dv[1] - G) - f[1]) / fscale)
+            worst_t = max(worst_t, abs(I * (after[i][1] - before[i][1]) / O.dt - O.forces.t(i)[2]) / (fscale * 0.005))
+    sx = sum(O.forces.f(b.id)[0] for b in O.bodies)
+    sy = sum(O.forces.f(b.id)[1] for b in O.bodies)
+    print(f'  [forces, extrapolate {follow:g}] largest |m dv/dt - F| / max fn = {worst_f:.2e}, torques {worst_t:.2e}, sum F = ({sx:.2e}, {sy:.2e})')
+    check(worst_f < 1e-9 and worst_t < 1e-9, f'O.forces equal the velocity changes (Newton, 1e-9; extrapolate {follow:g})')
+    check(abs(sx) < 1e-9 * fscale and abs(sy) < 1e-9 * fscale * len(cd.diskBodies), f'forces on disks and walls sum to zero (extrapolate {follow:g})')
+cd.extrapolate = 0.0
 
 # 3. interactions and getStress
 contacts = cd.contactList()
