@@ -126,7 +126,7 @@ std::size_t World::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return sizeof(Impl) + bytes(d.id) + bytes(d.x) + bytes(d.y) + bytes(d.theta) + bytes(d.r) +
          bytes(d.flags) + bytes(d.solver) + bytes(d.loads) + bytes(m.s.contacts) +
-         bytes(m.constraints);
+         bytes(m.constraints) + bytes(m.free_bodies) + bytes(m.drift.x) + bytes(m.drift.d_prev);
 }
 
 }  // namespace cemcd
