@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "cemcd/measure.hpp"
+#include "cemcd/protocol.hpp"
 #include "cemcd/world.hpp"
 
 namespace cemcd::test {
@@ -48,6 +49,13 @@ inline const ContactView* find_contact(const std::vector<ContactView>& cs, int i
     if ((c.i == i && c.j == j) || (c.i == j && c.j == i)) return &c;
   }
   return nullptr;
+}
+
+// Runs a protocol stage to its end.
+inline void run_stage(World& w, const StageSpec& spec, const ProtocolLaws& laws, ProtocolState& ps) {
+  StageProgress p = begin_stage(w, spec, laws, ps);
+  while (!advance_stage(w, spec, laws, p)) {
+  }
 }
 
 }  // namespace cemcd::test

@@ -15,8 +15,10 @@
 #include "cemcd/measure.hpp"
 #include "cemcd/protocol.hpp"
 #include "cemcd/sample.hpp"
+#include "helpers.hpp"
 
 using namespace cemcd;
+using cemcd::test::run_stage;
 
 namespace {
 
@@ -38,12 +40,6 @@ ProtocolLaws cohesionless_laws() {
   laws.initial = ContactLaw{0.0, 0.0, 0.3, 0.0};
   laws.residual = ContactLaw{0.0, 0.0, 0.3, 0.0};
   return laws;  // stress_scale stays 3 kPa, as in the paper's reference curves
-}
-
-void run_stage(World& w, const StageSpec& spec, const ProtocolLaws& laws, ProtocolState& ps) {
-  StageProgress p = begin_stage(w, spec, laws, ps);
-  while (!advance_stage(w, spec, laws, p)) {
-  }
 }
 
 Built build(const ProtocolLaws& laws, std::uint64_t seed) {

@@ -2,40 +2,52 @@
 // of a column squeezed by a stress-controlled wall.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "helpers.hpp"
 
 using namespace cemcd;
 using namespace cemcd::test;
 
 TEST(Static, StackUnderGravityCarriesTheWeightAbove) {
-  WorldDef def = base_def();
-  def.gravity = {0.0, -9.81};
-  def.bottom_wall = 0.0;
-  const double r[3] = {0.006, 0.004, 0.005};
-  double y = 0.0;
-  for (double ri : r) {
-    def.disks.push_back(disk(0.1, y + ri, ri));
-    y += 2.0 * ri;
+  // Plain NLGS, and with its drift followed (solver.extrapolate): the moves
+  // only change the path to the fixed point.
+  for (const double follow : {0.0, 200.0}) {
+    SCOPED_TRACE("solver.extrapolate = " + std::to_string(follow));
+    WorldDef def = base_def();
+    def.solver.extrapolate = follow;
+    def.gravity = {0.0, -9.81};
+    def.bottom_wall = 0.0;
+    const double r[3] = {0.006, 0.004, 0.005};
+    double y = 0.0;
+    for (double ri : r) {
+      def.disks.push_back(disk(0.1, y + ri, ri));
+      y += 2.0 * ri;
+    }
+    World world(def);
+    int moves = 0;
+    for (int k = 0; k < 20; ++k) moves += world.step().drift_moves;
+    if (follow > 0.0) {
+      EXPECT_GT(moves, 0) << "the drift path was not exercised";
+    }
+    const double g = 9.81, rho = def.density;
+    const double m0 = disk_mass(rho, r[0]), m1 = disk_mass(rho, r[1]), m2 = disk_mass(rho, r[2]);
+    const auto cs = world.contacts();
+    const ContactView* wall = find_contact(cs, 0, kBottomWall);
+    const ContactView* c01 = find_contact(cs, 0, 1);
+    const ContactView* c12 = find_contact(cs, 1, 2);
+    ASSERT_TRUE(wall && c01 && c12);
+    EXPECT_NEAR(wall->fn, (m0 + m1 + m2) * g, 1e-9 * (m0 + m1 + m2) * g);
+    EXPECT_NEAR(c01->fn, (m1 + m2) * g, 1e-9 * (m1 + m2) * g);
+    EXPECT_NEAR(c12->fn, m2 * g, 1e-9 * m2 * g);
+    EXPECT_NEAR(wall->ft, 0.0, 1e-12);
+    for (const DiskView& d : world.disks()) {
+      EXPECT_NEAR(d.vx, 0.0, 1e-12);
+      EXPECT_NEAR(d.vy, 0.0, 1e-12);
+    }
+    // The disks stay where they were (no sinking, no drift).
+    EXPECT_NEAR(world.disks()[2].y, 2 * r[0] + 2 * r[1] + r[2], 1e-12);
   }
-  World world(def);
-  for (int k = 0; k < 20; ++k) world.step();
-  const double g = 9.81, rho = def.density;
-  const double m0 = disk_mass(rho, r[0]), m1 = disk_mass(rho, r[1]), m2 = disk_mass(rho, r[2]);
-  const auto cs = world.contacts();
-  const ContactView* wall = find_contact(cs, 0, kBottomWall);
-  const ContactView* c01 = find_contact(cs, 0, 1);
-  const ContactView* c12 = find_contact(cs, 1, 2);
-  ASSERT_TRUE(wall && c01 && c12);
-  EXPECT_NEAR(wall->fn, (m0 + m1 + m2) * g, 1e-9 * (m0 + m1 + m2) * g);
-  EXPECT_NEAR(c01->fn, (m1 + m2) * g, 1e-9 * (m1 + m2) * g);
-  EXPECT_NEAR(c12->fn, m2 * g, 1e-9 * m2 * g);
-  EXPECT_NEAR(wall->ft, 0.0, 1e-12);
-  for (const DiskView& d : world.disks()) {
-    EXPECT_NEAR(d.vx, 0.0, 1e-12);
-    EXPECT_NEAR(d.vy, 0.0, 1e-12);
-  }
-  // The disks stay where they were (no sinking, no drift).
-  EXPECT_NEAR(world.disks()[2].y, 2 * r[0] + 2 * r[1] + r[2], 1e-12);
 }
 
 TEST(Static, StressOfAColumnEqualsTheWallLoad) {
