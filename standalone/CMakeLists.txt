@@ -4,6 +4,12 @@ add_library(cemcd_core STATIC ${CEMCD_CORE_SOURCES})
 target_include_directories(cemcd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_target_properties(cemcd_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# solver.threads: the split sweep runs its parts on OpenMP threads (without
+# OpenMP they run one after the other: the same bits, see src/parts.hpp).
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(cemcd_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
 
 # The command-line program: case files, outputs, benchmark.
 find_package(tomlplusplus REQUIRED)

@@ -10,14 +10,16 @@ set(CEMCD_ROOT "${CMAKE_CURRENT_LIST_DIR}/..")
 file(GLOB CEMCD_CORE_SOURCES CONFIGURE_DEPENDS "${CEMCD_ROOT}/standalone/src/*.cpp")
 
 # The core and the glue need no YADE header: compiled with the standalone
-# build's flags (-O2 -DNDEBUG, no -fopenmp, no YADE defines), so that the
-# plugin computes what the host's `cemcd` computes. -ffp-contract=off: no FMA
+# build's flags (-O2 -DNDEBUG, no YADE defines), so that the plugin computes
+# what the host's `cemcd` computes. Without -fopenmp: the parts of a split
+# sweep (solver.threads >= 2, standalone/src/parts.hpp) then run one after
+# the other, which gives the bits of the standalone program's threads. -ffp-contract=off: no FMA
 # contraction (x86-64's baseline has no FMA anyway; this keeps it so if
 # someone adds -march flags).
 add_library(cemcd_core_yade OBJECT ${CEMCD_CORE_SOURCES} src/bridge.cpp)
 target_include_directories(cemcd_core_yade PUBLIC "${CEMCD_ROOT}/standalone/include"
                                            PRIVATE "${CEMCD_ROOT}/standalone/src")
-target_compile_options(cemcd_core_yade PRIVATE -O2 -ffp-contract=off -Wall -Wextra)
+target_compile_options(cemcd_core_yade PRIVATE -O2 -ffp-contract=off -Wall -Wextra -Wno-unknown-pragmas)
 target_compile_definitions(cemcd_core_yade PRIVATE NDEBUG)
 set_target_properties(cemcd_core_yade PROPERTIES
     CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)

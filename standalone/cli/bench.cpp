@@ -69,12 +69,18 @@ int run_bench(const BenchOptions& o) {
     std::fprintf(stderr, "cemcd: error: --disks: got %ld, expected at least 16\n", o.disks);
     return 2;
   }
+  if (o.threads < 1 || o.threads > 64) {
+    std::fprintf(stderr, "cemcd: error: --threads: got %d, expected a number of NLGS threads in [1, 64]\n", o.threads);
+    return 2;
+  }
   if (o.steps < 1 || o.sweeps < 0) {
     std::fprintf(stderr, "cemcd: error: --steps must be >= 1 and --sweeps >= 0\n");
     return 2;
   }
   auto t0 = std::chrono::steady_clock::now();
-  World world(lattice_packing(o.disks, o.seed));
+  WorldDef def = lattice_packing(o.disks, o.seed);
+  def.solver.threads = o.threads;
+  World world(def);
   const double build_s = seconds_since(t0);
   const long build_peak = peak_rss_bytes();
   const bool peak_reset = reset_peak_rss();
@@ -138,6 +144,7 @@ int run_bench(const BenchOptions& o) {
   j["peak_rss_reset"] = peak_reset;
   j["build_seconds"] = build_s;
   j["seed"] = o.seed;
+  j["threads"] = o.threads;
   if (o.json) {
     std::printf("%s\n", j.dump().c_str());
   } else {

@@ -10,6 +10,7 @@ struct BenchOptions {
   int steps = 20;       // time steps timed
   bool json = false;    // print the result as JSON on stdout
   unsigned seed = 1;    // sample seed
+  int threads = 1;      // solver.threads (NLGS threads)
 };
 
 // Returns the process exit status.

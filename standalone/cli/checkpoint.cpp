@@ -30,7 +30,7 @@ static_assert(sizeof(Vec2) == 16);
 static_assert(sizeof(Wall) == 48);
 static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 64);
+static_assert(sizeof(SolverSettings) == 72);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
@@ -56,6 +56,7 @@ template <class A> void fields(A& a, BondKinetics& k) { a(k.delta_c); a(k.omega)
 template <class A> void fields(A& a, SolverSettings& s) {
   a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin); a(s.creep_correction);
   if (a.version() >= 5) a(s.extrapolate);  // version 4: plain NLGS (0)
+  if (a.version() >= 6) a(s.threads);      // versions 4, 5: one thread (1)
 }
 template <class A> void fields(A& a, SolverBody& b) {
   a(b.vx); a(b.vy); a(b.w); a(b.imx); a(b.imy); a(b.iI); a(b.r);
@@ -210,7 +211,7 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
   try {
     ByteReader head(bytes, sizeof kMagic, header);
     const auto version = head.get<std::uint32_t>();
-    if (version != kCheckpointVersion && version != kOldestReadable)
+    if (version < kOldestReadable || version > kCheckpointVersion)
       throw CheckpointError(fmt::format("checkpoint format version {}, this cemcd reads versions {} to {}",
                                         version, kOldestReadable, kCheckpointVersion));
     if (head.get<std::uint32_t>() != kByteOrder)

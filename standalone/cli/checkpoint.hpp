@@ -5,7 +5,7 @@
 //
 // Format (version kCheckpointVersion below, little-endian, no padding bytes;
 // see checkpoint.cpp; version 4: the 64-byte Contact, without opened;
-// version 5: SolverSettings::extrapolate):
+// version 5: SolverSettings::extrapolate; version 6: SolverSettings::threads):
 //   "CEMCDCKP"  u32 version  u32 0x01020304 (byte order)  u64 case hash
 //   u64 payload bytes, payload: WorldState then RunBook, field by field
 //   (a vector: u64 count then its elements; a string: u64 length then bytes)
@@ -24,8 +24,9 @@
 
 namespace cemcd::cli {
 
-inline constexpr std::uint32_t kCheckpointVersion = 5;
-// Version 4 (no solver.extrapolate; read as 0) is still read.
+inline constexpr std::uint32_t kCheckpointVersion = 6;
+// Versions 4 (no solver.extrapolate; read as 0) and 5 (no solver.threads;
+// read as 1) are still read.
 inline constexpr std::uint32_t kOldestReadable = 4;
 
 struct Checkpoint {

@@ -1,6 +1,6 @@
 // The `cemcd` program: command line only (CLI11). Subcommands:
 //   cemcd run CASE.toml --out DIR [--set table.key=value ...] [--resume]
-//   cemcd bench --disks N [--sweeps K] [--steps S] [--seed X] [--json]
+//   cemcd bench --disks N [--sweeps K] [--steps S] [--seed X] [--threads T] [--json]
 // Exit status: 0 done; 2 bad input (one line on stderr, nothing written);
 // 1 failure while running (I/O).
 #include <cstdint>
@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
   bench->add_option("--sweeps", bench_options.sweeps, "NLGS sweeps per step (0: solve to tolerance)");
   bench->add_option("--steps", bench_options.steps, "time steps timed");
   bench->add_option("--seed", bench_options.seed, "sample seed");
+  bench->add_option("--threads", bench_options.threads, "solver.threads: NLGS threads (1 to 64)");
   bench->add_flag("--json", bench_options.json, "print the result as JSON");
 
   try {

@@ -1,6 +1,7 @@
 #include "extrapolate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace cemcd::detail {
@@ -16,9 +17,22 @@ Cone cone_of(const Contact& t, const Constraint& c, const SolveLaws& L) {
   return {L.mu_s[b], L.mu_r[b] * c.l, b ? L.h * c.l * L.sigma_a * L.dt : 0.0};
 }
 
-void gather(const std::vector<Contact>& contacts, double* x) {
-  for (std::size_t k = 0; k < contacts.size(); ++k)
-    for (int q = 0; q < 3; ++q) x[3 * k + q] = contacts[k].impulse[q];
+// Contact index ranges to work on: the parts' ranges of a split (parts.hpp),
+// or the whole list. Every pass below is per contact except the three dot
+// products, which are summed per range and then range by range: the same
+// bits on any number of threads for a given split.
+struct Ranges {
+  std::vector<std::size_t> bounds;
+  int n() const { return static_cast<int>(bounds.size()) - 1; }
+};
+Ranges ranges_of(const Parts* parts, std::size_t n_contacts) {
+  Ranges r;
+  if (parts != nullptr && parts->n >= 2) {
+    r.bounds = parts->begin;
+  } else {
+    r.bounds = {0, n_contacts};
+  }
+  return r;
 }
 
 }  // namespace
@@ -30,9 +44,11 @@ void drift_begin(DriftState& st, std::size_t n_contacts) {
   st.sweeps_skipped = 0.0;
 }
 
-void move_along(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, const SolveLaws& L,
-                const double* d, double alpha) {
-  for (std::size_t k = 0; k < cs.size(); ++k) {
+namespace {
+
+void move_range(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, const SolveLaws& L,
+                const double* d, double alpha, std::size_t b, std::size_t e) {
+  for (std::size_t k = b; k < e; ++k) {
     const Constraint& c = cs[k];
     if (c.a < 0) continue;
     const Cone cone = cone_of(contacts[k], c, L);
@@ -45,34 +61,63 @@ void move_along(std::vector<Contact>& contacts, const std::vector<Constraint>& c
   }
 }
 
+}  // namespace
+
+void move_along(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, const SolveLaws& L,
+                const double* d, double alpha, const Parts* parts) {
+  const Ranges R = ranges_of(parts, cs.size());
+#pragma omp parallel for num_threads(R.n()) schedule(static, 1) if (R.n() > 1)
+  for (int g = 0; g < R.n(); ++g) move_range(contacts, cs, L, d, alpha, R.bounds[g], R.bounds[g + 1]);
+}
+
 bool follow_drift(DriftState& st, int sweep, std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
-                  const SolveLaws& L, double alpha_max) {
+                  const SolveLaws& L, double alpha_max, const Parts* parts) {
   const int phase = sweep % kDriftPeriod;
+  if (phase != kDriftPeriod - 2 && phase != kDriftPeriod - 1 && phase != 0) return false;
+  const Ranges R = ranges_of(parts, contacts.size());
+  const int n = R.n();
+  double* x = st.x.data();
+  double* d_prev = st.d_prev.data();
   if (phase == kDriftPeriod - 2) {  // before the first measured sweep
-    gather(contacts, st.x.data());
+#pragma omp parallel for num_threads(n) schedule(static, 1) if (n > 1)
+    for (int g = 0; g < n; ++g)
+      for (std::size_t k = R.bounds[g]; k < R.bounds[g + 1]; ++k)
+        for (int q = 0; q < 3; ++q) x[3 * k + q] = contacts[k].impulse[q];
     return false;
   }
   if (phase == kDriftPeriod - 1) {  // the first measured sweep: d_prev
-    for (std::size_t k = 0; k < contacts.size(); ++k)
-      for (int q = 0; q < 3; ++q) {
-        const double p = contacts[k].impulse[q];
-        st.d_prev[3 * k + q] = p - st.x[3 * k + q];
-        st.x[3 * k + q] = p;
-      }
+#pragma omp parallel for num_threads(n) schedule(static, 1) if (n > 1)
+    for (int g = 0; g < n; ++g)
+      for (std::size_t k = R.bounds[g]; k < R.bounds[g + 1]; ++k)
+        for (int q = 0; q < 3; ++q) {
+          const double p = contacts[k].impulse[q];
+          d_prev[3 * k + q] = p - x[3 * k + q];
+          x[3 * k + q] = p;
+        }
     return false;
   }
-  if (phase != 0) return false;
   // The second measured sweep: d (kept in x), compared with d_prev.
-  double dd = 0.0, dp = 0.0, pp = 0.0;
-  for (std::size_t k = 0; k < contacts.size(); ++k)
-    for (int q = 0; q < 3; ++q) {
-      const double dq = contacts[k].impulse[q] - st.x[3 * k + q];
-      const double pq = st.d_prev[3 * k + q];
-      dd += dq * dq;
-      dp += dq * pq;
-      pp += pq * pq;
-      st.x[3 * k + q] = dq;
-    }
+  std::vector<std::array<double, 3>> sums(static_cast<std::size_t>(n), {0.0, 0.0, 0.0});
+#pragma omp parallel for num_threads(n) schedule(static, 1) if (n > 1)
+  for (int g = 0; g < n; ++g) {
+    double dd = 0.0, dp = 0.0, pp = 0.0;
+    for (std::size_t k = R.bounds[g]; k < R.bounds[g + 1]; ++k)
+      for (int q = 0; q < 3; ++q) {
+        const double dq = contacts[k].impulse[q] - x[3 * k + q];
+        const double pq = d_prev[3 * k + q];
+        dd += dq * dq;
+        dp += dq * pq;
+        pp += pq * pq;
+        x[3 * k + q] = dq;
+      }
+    sums[g] = {dd, dp, pp};
+  }
+  double dd = sums[0][0], dp = sums[0][1], pp = sums[0][2];
+  for (int g = 1; g < n; ++g) {
+    dd += sums[g][0];
+    dp += sums[g][1];
+    pp += sums[g][2];
+  }
   if (!(dd > 0.0) || !(dp > kDriftCosine * std::sqrt(dd * pp))) return false;
   // The rest of a geometric series d (rho + rho^2 + ...) = d rho / (1 - rho)
   // (Aitken): a linear mode converging at rate rho is moved to its limit, a
@@ -81,7 +126,7 @@ bool follow_drift(DriftState& st, int sweep, std::vector<Contact>& contacts, con
   const double aitken = rho < 1.0 ? rho / (1.0 - rho) : alpha_max;
   const double alpha = std::min(alpha_max, aitken);
   if (!(alpha > 1.0)) return false;  // not worth a rebuild of the velocities
-  move_along(contacts, cs, L, st.x.data(), alpha);
+  move_along(contacts, cs, L, st.x.data(), alpha, parts);
   ++st.moves;
   st.sweeps_skipped += alpha;
   return true;

@@ -30,6 +30,7 @@
 
 #include "cemcd/state.hpp"
 #include "constraints.hpp"
+#include "parts.hpp"
 
 namespace cemcd::detail {
 
@@ -50,13 +51,18 @@ struct DriftState {
 void drift_begin(DriftState& st, std::size_t n_contacts);
 
 // P <- proj_C(P + alpha d) for the contacts in the solve (d: 3 per contact).
+// With a split (parts, solver.threads >= 2) the passes run on its parts'
+// contact ranges side by side (the same bits for a given split on any number
+// of threads; the dot products are then summed range by range, so other bits
+// than without it).
 void move_along(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, const SolveLaws& laws,
-                const double* d, double alpha);
+                const double* d, double alpha, const Parts* parts = nullptr);
 
 // Called after sweep number `sweep` (1-based) of a step; measures the drift
 // in its cycle and, when it is steady, moves the impulses along it. Returns
 // true if it moved them: the caller then rebuilds the velocities.
 bool follow_drift(DriftState& st, int sweep, std::vector<Contact>& contacts,
-                  const std::vector<Constraint>& cs, const SolveLaws& laws, double alpha_max);
+                  const std::vector<Constraint>& cs, const SolveLaws& laws, double alpha_max,
+                  const Parts* parts = nullptr);
 
 }  // namespace cemcd::detail

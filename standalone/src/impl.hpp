@@ -6,6 +6,7 @@
 #include "cemcd/world.hpp"
 #include "constraints.hpp"
 #include "extrapolate.hpp"
+#include "parts.hpp"
 
 namespace cemcd {
 
@@ -17,6 +18,8 @@ struct World::Impl {
   // are rebuilt from them after a move along the drift) and the drift.
   std::vector<SolverBody> free_bodies;
   detail::DriftState drift;
+  // solver.threads >= 2: this step's split of the contacts (parts.hpp).
+  detail::Parts parts;
   StepReport report;
   double top_wall_force_y = 0.0;  // N/m, last step
   bool neighbours_valid = false;  // false: rebuild before the next solve

@@ -213,6 +213,27 @@ void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vec
   });
 }
 
+void warm_start_parts(const WorldState& s, const std::vector<Constraint>& cs, const Parts& parts,
+                      std::vector<SolverBody>& bodies, bool parallel) {
+  const int P = parts.n;
+#pragma omp parallel for num_threads(P) schedule(static, 1) if (parallel)
+  for (int g = 0; g < P; ++g) {
+    const std::size_t b = parts.begin[g], e = parts.begin[g + 1];
+    for_each_in_order(e - b, [&](std::size_t k) __attribute__((always_inline)) {
+      const std::size_t idx = b + k;
+      if (!parts.inside[idx]) return;
+      const Constraint& c = cs[idx];
+      const double* p = s.contacts[idx].impulse;
+      apply(c, p[0], p[1], p[2], bodies[c.a], bodies[c.b]);
+    });
+  }
+  for (const std::uint32_t idx : parts.separator) {
+    const Constraint& c = cs[idx];
+    const double* p = s.contacts[idx].impulse;
+    apply(c, p[0], p[1], p[2], bodies[c.a], bodies[c.b]);
+  }
+}
+
 namespace {
 
 // One contact's update: exact local solve, (over-relaxed) impulse change
@@ -248,9 +269,10 @@ __attribute__((always_inline)) inline void update(const Constraint& c, Contact& 
 // The interleaved order of for_each_in_order, written out: kStride streams
 // advanced together, so the hot loop has no index arithmetic beyond pointer
 // increments, and the next records of each stream are prefetched.
-template <bool kRelaxed>
+// kMasked: only the contacts with inside[idx] set (one part of a split, see parts.hpp).
+template <bool kRelaxed, bool kMasked = false>
 __attribute__((always_inline)) inline void sweep_streams(Contact* ct, const Constraint* cc, SolverBody* body, std::size_t nc, const SolveLaws& L,
-                   double relax) {
+                   double relax, const std::uint8_t* inside = nullptr) {
   static_assert(kStride == 4, "the sweep is written for four streams");
   const std::size_t run = (nc + kStride - 1) / kStride;
   const std::size_t full = nc >= 3 * run ? nc - 3 * run : 0;  // positions where all four streams are in range
@@ -274,13 +296,13 @@ __attribute__((always_inline)) inline void sweep_streams(Contact* ct, const Cons
     }
     for (std::size_t r = 0; r < kStride; ++r) {
       const Constraint& c = c0[r * run + k];
-      if (c.a >= 0) update<kRelaxed>(c, t0[r * run + k], body, L, relax);
+      if (kMasked ? inside[r * run + k] != 0 : c.a >= 0) update<kRelaxed>(c, t0[r * run + k], body, L, relax);
     }
   }
   for (; k < run; ++k) {
     for (std::size_t r = 0; r < kStride; ++r) {
       const std::size_t idx = r * run + k;
-      if (idx < nc && cc[idx].a >= 0) update<kRelaxed>(cc[idx], ct[idx], body, L, relax);
+      if (idx < nc && (kMasked ? inside[idx] != 0 : cc[idx].a >= 0)) update<kRelaxed>(cc[idx], ct[idx], body, L, relax);
     }
   }
 }
@@ -289,17 +311,18 @@ __attribute__((always_inline)) inline void sweep_streams(Contact* ct, const Cons
 // where the CPU has it, with the AVX2 encodings (three-operand instructions:
 // fewer register copies). No FMA: every operation and its rounding is the
 // same, so both give the same bits.
-template <bool kRelaxed>
+template <bool kRelaxed, bool kMasked = false>
 void sweep_baseline(Contact* ct, const Constraint* cc, SolverBody* body, std::size_t nc, const SolveLaws& L,
-                    double relax) {
-  sweep_streams<kRelaxed>(ct, cc, body, nc, L, relax);
+                    double relax, const std::uint8_t* inside = nullptr) {
+  sweep_streams<kRelaxed, kMasked>(ct, cc, body, nc, L, relax, inside);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 #define CEMCD_SWEEP_AVX2 1
-template <bool kRelaxed>
+template <bool kRelaxed, bool kMasked = false>
 __attribute__((target("avx2"))) void sweep_avx2(Contact* ct, const Constraint* cc, SolverBody* body,
-                                                std::size_t nc, const SolveLaws& L, double relax) {
-  sweep_streams<kRelaxed>(ct, cc, body, nc, L, relax);
+                                                std::size_t nc, const SolveLaws& L, double relax,
+                                                const std::uint8_t* inside = nullptr) {
+  sweep_streams<kRelaxed, kMasked>(ct, cc, body, nc, L, relax, inside);
 }
 bool cpu_has_avx2() {
   static const bool has = __builtin_cpu_supports("avx2");
@@ -351,53 +374,133 @@ bool sweep_uses_avx2() {
 
 namespace {
 
-__attribute__((always_inline)) inline Residual check_body(const std::vector<Contact>& contacts,
-                                                          const std::vector<Constraint>& cs,
-                                                          const std::vector<SolverBody>& bodies,
-                                                          const SolveLaws& L) {
-  Residual r;
+template <bool kRelaxed>
+void sweep_parts_t(Contact* ct, const Constraint* cc, SolverBody* body, const SolveLaws& L, const Parts& parts,
+                   double relax, bool parallel) {
+  const int P = parts.n;
+  const std::uint8_t* inside = parts.inside.data();
+  // The parts' inside contacts touch disjoint bodies (parts.hpp): side by side.
+#pragma omp parallel for num_threads(P) schedule(static, 1) if (parallel)
+  for (int g = 0; g < P; ++g) {
+    const std::size_t b = parts.begin[g], e = parts.begin[g + 1];
+#if defined(CEMCD_SWEEP_AVX2)
+    if (cpu_has_avx2()) {
+      sweep_avx2<kRelaxed, true>(ct + b, cc + b, body, e - b, L, relax, inside + b);
+      continue;
+    }
+#endif
+    sweep_baseline<kRelaxed, true>(ct + b, cc + b, body, e - b, L, relax, inside + b);
+  }
+  // Then the contacts between parts, one after the other.
+  for (const std::uint32_t idx : parts.separator) update<kRelaxed>(cc[idx], ct[idx], body, L, relax);
+}
+
+}  // namespace
+
+void sweep_parts(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies,
+                 const SolveLaws& L, const Parts& parts, double relax, bool parallel) {
+  if (relax != 1.0) {
+    sweep_parts_t<true>(contacts.data(), cs.data(), bodies.data(), L, parts, relax, parallel);
+  } else {
+    sweep_parts_t<false>(contacts.data(), cs.data(), bodies.data(), L, parts, relax, parallel);
+  }
+}
+
+namespace {
+
+// The sums of the convergence check over some contacts, added in visiting order.
+struct CheckSums {
   double sum_dp2 = 0.0, max_dp2 = 0.0, sum_p = 0.0;
   std::size_t n_loaded = 0;
-  for_each_in_order(cs.size(), [&](std::size_t idx) __attribute__((always_inline)) {
-    const Constraint& c = cs[idx];
-    if (c.a < 0) return;
-    const Contact& t = contacts[idx];
-    const double* P = t.impulse;
-    const SolverBody& A = bodies[c.a];
-    const SolverBody& B = bodies[c.b];
-    const Solution sol = local_solve(c, t, derive(t, c, L), L, A, B);
-    const double* p = sol.p;
-    const Status st = sol.status;
-    // P_r / l compares with P_n, P_t (l: mean diameter; a wall has r = 0).
-    const double l = A.r > 0.0 && B.r > 0.0 ? A.r + B.r : 2.0 * std::max(A.r, B.r);
-    const double inv_l = l > 0.0 ? 1.0 / l : 0.0;
-    const double dn = p[0] - P[0], dt = p[1] - P[1], dr = (p[2] - P[2]) * inv_l;
-    const double dp2 = dn * dn + dt * dt + dr * dr;
-    const double pr = P[2] * inv_l;
-    const double pn = std::sqrt(P[0] * P[0] + P[1] * P[1] + pr * pr);
-    sum_dp2 += dp2;
-    max_dp2 = std::max(max_dp2, dp2);
-    if (pn > 0.0 || dp2 > 0.0) {
-      sum_p += pn;
-      ++n_loaded;
-    }
-    switch (st) {
-      case Status::Open: ++r.open; break;
-      case Status::Stick: ++r.stick; break;
-      case Status::Slide: ++r.slide; break;
-      case Status::Roll: ++r.roll; break;
-    }
-  });
-  if (n_loaded == 0) return r;  // nothing loaded, nothing moving: converged
-  const double mean_p = sum_p / static_cast<double>(n_loaded);
+  int open = 0, stick = 0, slide = 0, roll = 0;
+};
+
+__attribute__((always_inline)) inline void check_one(const Constraint& c, const Contact& t,
+                                                     const std::vector<SolverBody>& bodies, const SolveLaws& L,
+                                                     CheckSums& r) {
+  const double* P = t.impulse;
+  const SolverBody& A = bodies[c.a];
+  const SolverBody& B = bodies[c.b];
+  const Solution sol = local_solve(c, t, derive(t, c, L), L, A, B);
+  const double* p = sol.p;
+  const Status st = sol.status;
+  // P_r / l compares with P_n, P_t (l: mean diameter; a wall has r = 0).
+  const double l = A.r > 0.0 && B.r > 0.0 ? A.r + B.r : 2.0 * std::max(A.r, B.r);
+  const double inv_l = l > 0.0 ? 1.0 / l : 0.0;
+  const double dn = p[0] - P[0], dt = p[1] - P[1], dr = (p[2] - P[2]) * inv_l;
+  const double dp2 = dn * dn + dt * dt + dr * dr;
+  const double pr = P[2] * inv_l;
+  const double pn = std::sqrt(P[0] * P[0] + P[1] * P[1] + pr * pr);
+  r.sum_dp2 += dp2;
+  r.max_dp2 = std::max(r.max_dp2, dp2);
+  if (pn > 0.0 || dp2 > 0.0) {
+    r.sum_p += pn;
+    ++r.n_loaded;
+  }
+  switch (st) {
+    case Status::Open: ++r.open; break;
+    case Status::Stick: ++r.stick; break;
+    case Status::Slide: ++r.slide; break;
+    case Status::Roll: ++r.roll; break;
+  }
+}
+
+Residual finish_check(const CheckSums& a) {
+  Residual r;
+  r.open = a.open;
+  r.stick = a.stick;
+  r.slide = a.slide;
+  r.roll = a.roll;
+  if (a.n_loaded == 0) return r;  // nothing loaded, nothing moving: converged
+  const double mean_p = a.sum_p / static_cast<double>(a.n_loaded);
   if (!(mean_p > 0.0)) {
     r.qm = r.max = HUGE_VAL;
     return r;
   }
-  r.qm = std::sqrt(sum_dp2 / static_cast<double>(n_loaded)) / mean_p;
-  r.max = std::sqrt(max_dp2) / mean_p;
+  r.qm = std::sqrt(a.sum_dp2 / static_cast<double>(a.n_loaded)) / mean_p;
+  r.max = std::sqrt(a.max_dp2) / mean_p;
   return r;
 }
+
+__attribute__((always_inline)) inline Residual check_body(const std::vector<Contact>& contacts,
+                                                          const std::vector<Constraint>& cs,
+                                                          const std::vector<SolverBody>& bodies,
+                                                          const SolveLaws& L) {
+  CheckSums sums;
+  for_each_in_order(cs.size(), [&](std::size_t idx) __attribute__((always_inline)) {
+    const Constraint& c = cs[idx];
+    if (c.a >= 0) check_one(c, contacts[idx], bodies, L, sums);
+  });
+  return finish_check(sums);
+}
+
+// One part's inside contacts [b, e), in the sweep's interleaved order.
+__attribute__((always_inline)) inline CheckSums check_range_body(const std::vector<Contact>& contacts,
+                                                                 const std::vector<Constraint>& cs,
+                                                                 const std::vector<SolverBody>& bodies,
+                                                                 const SolveLaws& L, const std::uint8_t* inside,
+                                                                 std::size_t b, std::size_t e) {
+  CheckSums sums;
+  for_each_in_order(e - b, [&](std::size_t k) __attribute__((always_inline)) {
+    const std::size_t idx = b + k;
+    if (inside[idx]) check_one(cs[idx], contacts[idx], bodies, L, sums);
+  });
+  return sums;
+}
+
+CheckSums check_range_baseline(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                               const std::vector<SolverBody>& bodies, const SolveLaws& L,
+                               const std::uint8_t* inside, std::size_t b, std::size_t e) {
+  return check_range_body(contacts, cs, bodies, L, inside, b, e);
+}
+#if defined(CEMCD_SWEEP_AVX2)
+__attribute__((target("avx2"))) CheckSums check_range_avx2(const std::vector<Contact>& contacts,
+                                                           const std::vector<Constraint>& cs,
+                                                           const std::vector<SolverBody>& bodies, const SolveLaws& L,
+                                                           const std::uint8_t* inside, std::size_t b, std::size_t e) {
+  return check_range_body(contacts, cs, bodies, L, inside, b, e);
+}
+#endif
 
 Residual check_baseline(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
                         const std::vector<SolverBody>& bodies, const SolveLaws& L) {
@@ -420,6 +523,38 @@ Residual check(const std::vector<Contact>& contacts, const std::vector<Constrain
   if (cpu_has_avx2()) return check_avx2(contacts, cs, bodies, L);
 #endif
   return check_baseline(contacts, cs, bodies, L);
+}
+
+Residual check_parts(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                     const std::vector<SolverBody>& bodies, const SolveLaws& L, const Parts& parts, bool parallel) {
+  const int P = parts.n;
+  std::vector<CheckSums> part(static_cast<std::size_t>(P) + 1);
+  const std::uint8_t* inside = parts.inside.data();
+#pragma omp parallel for num_threads(P) schedule(static, 1) if (parallel)
+  for (int g = 0; g < P; ++g) {
+    const std::size_t b = parts.begin[g], e = parts.begin[g + 1];
+#if defined(CEMCD_SWEEP_AVX2)
+    if (cpu_has_avx2()) {
+      part[g] = check_range_avx2(contacts, cs, bodies, L, inside, b, e);
+      continue;
+    }
+#endif
+    part[g] = check_range_baseline(contacts, cs, bodies, L, inside, b, e);
+  }
+  for (const std::uint32_t idx : parts.separator) check_one(cs[idx], contacts[idx], bodies, L, part[P]);
+  // Added in part order, the separator last: the same bits on any number of threads.
+  CheckSums all = part[0];
+  for (std::size_t g = 1; g < part.size(); ++g) {
+    all.sum_dp2 += part[g].sum_dp2;
+    all.max_dp2 = std::max(all.max_dp2, part[g].max_dp2);
+    all.sum_p += part[g].sum_p;
+    all.n_loaded += part[g].n_loaded;
+    all.open += part[g].open;
+    all.stick += part[g].stick;
+    all.slide += part[g].slide;
+    all.roll += part[g].roll;
+  }
+  return finish_check(all);
 }
 
 bool opened_at_full_tension(const Contact& ct, const Constraint& c, const SolveLaws& L) {

@@ -15,6 +15,7 @@
 
 #include "cemcd/state.hpp"
 #include "constraints.hpp"
+#include "parts.hpp"
 
 namespace cemcd::detail {
 
@@ -33,6 +34,10 @@ void prepare(WorldState& s, std::vector<Constraint>& cs);
 // Apply the starting impulses to the free velocities.
 void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies);
 
+// warm_start() over a split (parts.hpp), in the order of sweep_parts.
+void warm_start_parts(const WorldState& s, const std::vector<Constraint>& cs, const Parts& parts,
+                      std::vector<SolverBody>& bodies, bool parallel = true);
+
 // One Gauss-Seidel pass: each contact's local problem solved exactly against
 // the current velocities; only the change of its accumulated impulse is
 // applied, scaled by the relaxation factor (1: plain NLGS; 1 < relax < 2:
@@ -48,6 +53,14 @@ void sweep_baseline_isa(std::vector<Contact>& contacts, const std::vector<Constr
 // Whether sweep() runs the AVX2-encoded copy on this CPU.
 bool sweep_uses_avx2();
 
+// One pass over a split of the contacts (parts.hpp): each part's inside
+// contacts in the interleaved order, the parts on parts.n threads when
+// `parallel` (OpenMP; one after the other otherwise, or in a build without
+// it: the same bits), then the separator contacts in index order.
+void sweep_parts(std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                 std::vector<SolverBody>& bodies, const SolveLaws& laws, const Parts& parts, double relax = 1.0,
+                 bool parallel = true);
+
 // Convergence, measured without changing anything: the change each contact's
 // local solve would make now, relative to the mean impulse (LMGC90 QM/MAX).
 struct Residual {
@@ -57,6 +70,12 @@ struct Residual {
 };
 Residual check(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
                const std::vector<SolverBody>& bodies, const SolveLaws& laws);
+
+// check() over a split, in the order of sweep_parts, its sums added part by
+// part (the same bits on any number of threads; not the bits of check()).
+Residual check_parts(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
+                     const std::vector<SolverBody>& bodies, const SolveLaws& laws, const Parts& parts,
+                     bool parallel = true);
 
 // Creep of the bonded contacts from the end-of-step velocities (the impulses
 // are already in the contacts).

@@ -69,6 +69,8 @@ void check_definition(const WorldDef& def) {
           "solver.creep_correction", "got " + num(s.creep_correction) + ", expected a fraction in [0, 1]");
   require(std::isfinite(s.extrapolate) && s.extrapolate >= 0.0, "solver.extrapolate",
           "got " + num(s.extrapolate) + ", expected the largest move along an NLGS drift in sweeps, >= 0 (0: off)");
+  require(s.threads >= 1 && s.threads <= 64, "solver.threads",
+          "got " + std::to_string(s.threads) + ", expected a number of NLGS threads in [1, 64]");
   require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
           "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
 

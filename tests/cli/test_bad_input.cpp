@@ -127,6 +127,10 @@ TEST(cli_bad_input, ZeroMaxIter) {
   expect_rejected(valid_case() + "[solver]\nmax_iter = 0\n", R"(solver\.max_iter)");
 }
 
+TEST(cli_bad_input, ZeroThreads) {
+  expect_rejected(valid_case() + "[solver]\nthreads = 0\n", R"(solver\.threads.*\b0\b)");
+}
+
 TEST(cli_bad_input, NegativeSlidingFriction) {
   expect_rejected(valid_case() + "[contact]\nmu_s = -0.1\n", R"(contact\.mu_s)");
 }

@@ -59,7 +59,9 @@ RunBook some_book(const StageProgress& p) {
 }
 
 TEST(cli_checkpoint, RoundTripAndBitIdenticalContinuation) {
-  Running a(small_sample());
+  WorldDef def = small_sample();
+  def.solver.threads = 2;  // format 6 keeps it; the split sweep continues bit for bit too
+  Running a(def);
   a.spec.kind = StageKind::Shear;
   a.spec.sigma_star = 0.02;
   a.progress = begin_stage(a.world, a.spec, a.laws, a.protocol);
@@ -68,6 +70,7 @@ TEST(cli_checkpoint, RoundTripAndBitIdenticalContinuation) {
   const std::string bytes = cli::encode_checkpoint(42, a.world.state(), book);
   const Checkpoint c = cli::decode_checkpoint(bytes);
   EXPECT_EQ(c.case_hash, 42u);
+  EXPECT_EQ(c.world.solver.threads, 2);
   EXPECT_EQ(cli::encode_checkpoint(c.case_hash, c.world, c.book), bytes);  // every field read back
   EXPECT_EQ(c.book.stage_records, book.stage_records);
   EXPECT_EQ(c.book.progress.x_start, a.progress.x_start);

@@ -41,22 +41,30 @@ WorldDef settling_box(unsigned seed) {
 }  // namespace
 
 TEST(Determinism, SameDefinitionSameBits) {
-  World w1(settling_box(7)), w2(settling_box(7));
-  for (int k = 0; k < 300; ++k) {
-    w1.step();
-    w2.step();
+  // One thread, and the sweep split in two parts run on two threads.
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE("solver.threads = " + std::to_string(threads));
+    WorldDef def = settling_box(7);
+    def.solver.threads = threads;
+    World w1(def), w2(def);
+    for (int k = 0; k < 300; ++k) {
+      w1.step();
+      w2.step();
+    }
+    const WorldState &a = w1.state(), &b = w2.state();
+    EXPECT_TRUE(same_bits(a.disks.x, b.disks.x));
+    EXPECT_TRUE(same_bits(a.disks.y, b.disks.y));
+    EXPECT_TRUE(same_bits(a.disks.theta, b.disks.theta));
+    ASSERT_EQ(a.contacts.size(), b.contacts.size());
+    EXPECT_EQ(std::memcmp(a.contacts.data(), b.contacts.data(), a.contacts.size() * sizeof(Contact)), 0);
+    EXPECT_GT(a.counters.bonds_formed, 0);
   }
-  const WorldState &a = w1.state(), &b = w2.state();
-  EXPECT_TRUE(same_bits(a.disks.x, b.disks.x));
-  EXPECT_TRUE(same_bits(a.disks.y, b.disks.y));
-  EXPECT_TRUE(same_bits(a.disks.theta, b.disks.theta));
-  ASSERT_EQ(a.contacts.size(), b.contacts.size());
-  EXPECT_EQ(std::memcmp(a.contacts.data(), b.contacts.data(), a.contacts.size() * sizeof(Contact)), 0);
-  EXPECT_GT(a.counters.bonds_formed, 0);
 }
 
 TEST(Determinism, RestoredStateContinuesIdentically) {
-  World w1(settling_box(3));
+  WorldDef def = settling_box(3);
+  def.solver.threads = 2;  // the split's scratch is rebuilt from the state too
+  World w1(def);
   for (int k = 0; k < 150; ++k) w1.step();
   World w2(WorldState(w1.state()));  // as a checkpoint would
   for (int k = 0; k < 150; ++k) {

@@ -57,8 +57,9 @@ def snapshot():
     # tuple(): YADE returns Vector3 attributes by reference
     return {i: (tuple(O.bodies[i].state.vel), O.bodies[i].state.angVel[2]) for i in cd.diskBodies}
 
-for follow in (0.0, 200.0):
+for follow, parts in ((0.0, 1), (200.0, 1), (0.0, 2)):
     cd.extrapolate = follow
+    cd.threads = parts  # 2: the split sweep (src/parts.hpp), its parts one after the other here
     worst_f = worst_t = 0.0
     fscale = max(abs(c[4]) for c in cd.contactList())
     for step in range(5):
@@ -76,10 +77,11 @@ for follow in (0.0, 200.0):
             worst_t = max(worst_t, abs(I * (after[i][1] - before[i][1]) / O.dt - O.forces.t(i)[2]) / (fscale * 0.005))
     sx = sum(O.forces.f(b.id)[0] for b in O.bodies)
     sy = sum(O.forces.f(b.id)[1] for b in O.bodies)
-    print(f'  [forces, extrapolate {follow:g}] largest |m dv/dt - F| / max fn = {worst_f:.2e}, torques {worst_t:.2e}, sum F = ({sx:.2e}, {sy:.2e})')
-    check(worst_f < 1e-9 and worst_t < 1e-9, f'O.forces equal the velocity changes (Newton, 1e-9; extrapolate {follow:g})')
-    check(abs(sx) < 1e-9 * fscale and abs(sy) < 1e-9 * fscale * len(cd.diskBodies), f'forces on disks and walls sum to zero (extrapolate {follow:g})')
+    print(f'  [forces, extrapolate {follow:g}, threads {parts}] largest |m dv/dt - F| / max fn = {worst_f:.2e}, torques {worst_t:.2e}, sum F = ({sx:.2e}, {sy:.2e})')
+    check(worst_f < 1e-9 and worst_t < 1e-9, f'O.forces equal the velocity changes (Newton, 1e-9; extrapolate {follow:g}, threads {parts})')
+    check(abs(sx) < 1e-9 * fscale and abs(sy) < 1e-9 * fscale * len(cd.diskBodies), f'forces on disks and walls sum to zero (extrapolate {follow:g}, threads {parts})')
 cd.extrapolate = 0.0
+cd.threads = 1
 
 # 3. interactions and getStress
 contacts = cd.contactList()

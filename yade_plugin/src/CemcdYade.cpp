@@ -257,6 +257,7 @@ void CemcdEngine::build()
 	def.solver.check_every    = checkEvery;
 	def.solver.relax          = relax;
 	def.solver.extrapolate    = extrapolate;
+	def.solver.threads        = threads;
 	def.solver.verlet_margin  = verletMargin;
 
 	try {
@@ -351,6 +352,7 @@ void CemcdEngine::applyControls()
 	st.check_every           = checkEvery;
 	st.relax                 = relax;
 	st.extrapolate           = extrapolate;
+	st.threads               = threads;
 	st.verlet_margin         = verletMargin;
 	if (!(st.dt > 0)) fail("O.dt must be > 0");
 	if (std::memcmp(&st, &s.solver, sizeof st) != 0) w.set_solver(st);

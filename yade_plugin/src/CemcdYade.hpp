@@ -150,6 +150,7 @@ public:
 		((int,checkEvery,cemcd::SolverSettings{}.check_every,,"NLGS sweeps between two convergence checks"))
 		((Real,relax,cemcd::SolverSettings{}.relax,,"NLGS over-relaxation factor in (0, 2)"))
 		((Real,extrapolate,cemcd::SolverSettings{}.extrapolate,,"largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (the studies use 200)"))
+		((int,threads,cemcd::SolverSettings{}.threads,,"NLGS parts (solver.threads): n >= 2 sweeps n slabs, then the contacts between them (another Gauss-Seidel order; the plugin is built without OpenMP, so the parts run one after the other, with the standalone program's bits)"))
 		((Real,verletMargin,cemcd::SolverSettings{}.verlet_margin,,"neighbour-list margin / smallest diameter"))
 		((Real,stressScale,cemcd::ProtocolLaws{}.stress_scale,,"scale of sigma*, p*, q*, Pa (the paper's h*sigma_a = 3 kPa, also for the cohesionless reference)"))
 		((Real,dMean,cemcd::ProtocolLaws{}.d_mean,,"mean diameter <d>, m (time-step rule of the stages, inertia number)"))

@@ -67,6 +67,12 @@ struct SolverSettings {
   // Following a steady drift of the NLGS (see src/extrapolate.hpp): the
   // largest move along it, in sweeps of the drift; 0: plain NLGS. Sweeps.
   double extrapolate = 0.0;
+  // Threads of the NLGS sweep and check. 1: the whole contact list in one
+  // Gauss-Seidel order. n >= 2: the contacts split into n slabs that share no
+  // body, swept side by side, then the contacts between slabs (see
+  // src/parts.hpp): another order, so other bits, but the same bits for the
+  // same n on any machine or number of cores.
+  int threads = 1;
 };
 
 // One disk as given by a case file. Ids are the order of definition.
