@@ -124,7 +124,8 @@ class Runner:
         try:
             return self._run_all(runs)
         except KeyboardInterrupt:
-            # Stopped (Ctrl-C, SIGTERM): stop the runs, keep their time so far; they continue with --resume.
+            # Stopped (Ctrl-C, SIGTERM): stop the runs (on SIGTERM cemcd checkpoints its last step
+            # first), keep their time so far; they continue with --resume.
             for name, (p, t0, _) in self.running.items():
                 p.terminate()
                 _, _, ru = os.wait4(p.pid, 0)

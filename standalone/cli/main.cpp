@@ -2,7 +2,11 @@
 //   cemcd run CASE.toml --out DIR [--set table.key=value ...] [--resume]
 //   cemcd bench --disks N [--sweeps K] [--steps S] [--seed X] [--threads T] [--json]
 // Exit status: 0 done; 2 bad input (one line on stderr, nothing written);
-// 1 failure while running (I/O).
+// 1 failure while running (I/O); 128 + signal after SIGINT / SIGTERM
+// (a checkpoint of the last finished step written first).
+#include <signal.h>
+
+#include <csignal>
 #include <cstdint>
 #include <iostream>
 #include <string>
@@ -18,6 +22,22 @@
 
 namespace {
 
+// SIGINT / SIGTERM during a run: the number of the signal. The run writes a
+// checkpoint at the end of the step under way and exits 128 + signal; the
+// handler is reset by the first signal (SA_RESETHAND), so a second one stops
+// the program at once.
+volatile std::sig_atomic_t g_interrupt = 0;
+extern "C" void on_interrupt(int sig) { g_interrupt = sig; }
+
+void catch_interrupts() {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
 // Bad input is reported on exactly one line.
 void print_error(const std::string& what) {
   std::string line = what;
@@ -32,6 +52,11 @@ int run_command(const std::string& case_path, const std::string& out_dir, const 
   try {
     const LoadedCase loaded = load_case(case_path, sets);
     const RunResult result = run_case(loaded, out_dir, std::cerr, options);
+    if (result.stopped && result.signal) {
+      std::cerr << "cemcd: interrupted (" << (result.signal == SIGINT ? "SIGINT" : "SIGTERM") << ") after step "
+                << result.stopped_at << "; checkpoint in " << out_dir << ", continue with --resume\n";
+      return 128 + result.signal;
+    }
     if (result.stopped) {
       std::cerr << "cemcd: stopped after step " << result.stopped_at
                 << " (--stop-after-steps); checkpoint in " << out_dir << ", continue with --resume\n";
@@ -82,7 +107,9 @@ int main(int argc, char** argv) {
       "\nWrites DIR/bodies.csv, contacts.csv, series.csv, summary.json (and case_resolved.toml, the case as\n"
       "run; profile.csv for shear stages; vtk/ frames for ParaView; checkpoint.bin, what --resume continues\n"
       "from). series.csv and profile.csv are written as NAME.tmp while the run goes on.\n"
-      "Exit status: 0 done; 2 bad input (one line on stderr, DIR untouched); 1 failure while running.\n\n" +
+      "Exit status: 0 done; 2 bad input (one line on stderr, DIR untouched); 1 failure while running;\n"
+      "130 / 143 interrupted by SIGINT (Ctrl-C) / SIGTERM: a checkpoint of the last step is written first\n"
+      "(continue with --resume; a second signal stops at once).\n\n" +
       keys);
 
   // --- cemcd bench (implemented in bench.cpp) ---
@@ -105,6 +132,8 @@ int main(int argc, char** argv) {
 
   if (*run) {
     if (stop_after_steps >= 0) run_options.stop_after_steps = stop_after_steps;
+    run_options.interrupt = &g_interrupt;
+    catch_interrupts();
     return run_command(case_path, out_dir, sets, run_options);
   }
   if (*bench) {

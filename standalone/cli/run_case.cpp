@@ -161,6 +161,7 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
   RunFiles& files = *files_holder;
 
   RunControl control;
+  control.interrupt = options.interrupt;
   // A resumed run does not stop again where the earlier one was stopped.
   if (options.stop_after_steps && *options.stop_after_steps > world.step_index())
     control.stop_after_steps = options.stop_after_steps;
@@ -173,8 +174,9 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
       ctx.begin_stage(i);
       kinds[i]->run(ctx, def.stages[i]);
     }
-  } catch (const StopRequested&) {
+  } catch (const StopRequested& stop) {
     result.stopped = true;
+    result.signal = stop.signal;
     result.stopped_at = world.step_index();
     result.wall_clock_s = progress.elapsed_s();
     return result;

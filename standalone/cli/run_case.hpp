@@ -17,6 +17,7 @@
 #include <map>
 #include <optional>
 #include <ostream>
+#include <csignal>
 #include <string>
 
 #include "case_file.hpp"
@@ -28,12 +29,16 @@ namespace cemcd::cli {
 struct RunOptions {
   bool resume = false;                           // continue from DIR/checkpoint.bin
   std::optional<std::int64_t> stop_after_steps;  // debug/test: checkpoint and stop after this world step
+  // Set (to the signal's number) by a SIGINT / SIGTERM handler: the run
+  // checkpoints at the end of the step under way and stops (main.cpp).
+  const volatile std::sig_atomic_t* interrupt = nullptr;
 };
 
 struct RunResult {
   RunSummary summary;
-  bool stopped = false;       // stopped by --stop-after-steps (nothing finalized)
+  bool stopped = false;       // stopped by --stop-after-steps or a signal (nothing finalized)
   std::int64_t stopped_at = 0;
+  int signal = 0;             // the signal that stopped it (0: --stop-after-steps)
   double wall_clock_s = 0.0;  // for the log line only; never written to a result file
 };
 

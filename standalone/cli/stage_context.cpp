@@ -131,8 +131,9 @@ void StageContext::at_step_end(bool stage_end) {
   }
   const std::int64_t every = def_.output.checkpoint_every;
   const bool stop = control_.stop_after_steps && step == *control_.stop_after_steps;
-  if (stop || (every > 0 && (stage_end || step % every == 0))) checkpoint();
-  if (stop) throw StopRequested();
+  const int signal = control_.interrupt ? static_cast<int>(*control_.interrupt) : 0;
+  if (stop || signal || (every > 0 && (stage_end || step % every == 0))) checkpoint();
+  if (stop || signal) throw StopRequested(signal);
 }
 
 }  // namespace cemcd::cli

@@ -8,6 +8,7 @@
 // same runner serves a fresh run and a resumed one.
 #pragma once
 
+#include <csignal>
 #include <cstdint>
 #include <exception>
 #include <filesystem>
@@ -38,11 +39,15 @@ struct RunControl {
   // Debug/test: after this world step, write a checkpoint and stop as if
   // killed (the streamed files stay under their temporary names).
   std::optional<std::int64_t> stop_after_steps;
+  // Non-zero once SIGINT / SIGTERM arrived: checkpoint after this step and stop.
+  const volatile std::sig_atomic_t* interrupt = nullptr;
 };
 
-// Thrown when --stop-after-steps is reached (after the checkpoint).
+// Thrown when --stop-after-steps is reached or a signal arrived (after the checkpoint).
 struct StopRequested : std::exception {
-  const char* what() const noexcept override { return "stopped (--stop-after-steps)"; }
+  int signal = 0;  // 0: --stop-after-steps
+  explicit StopRequested(int sig = 0) : signal(sig) {}
+  const char* what() const noexcept override { return signal ? "interrupted" : "stopped (--stop-after-steps)"; }
 };
 
 class StageContext {

@@ -363,6 +363,53 @@ TEST(cli_protocol, KillAndResumeGivesTheSameBytes) {
   expect_same_tree(ref, out);
 }
 
+// SIGTERM (what the study runner and most batch systems send; Ctrl-C is
+// SIGINT, handled alike) inside the shear stage: the run writes a checkpoint
+// of the step under way, says so and exits 128 + 15; --resume then gives the
+// uninterrupted run's bytes.
+TEST(cli_protocol, SigtermCheckpointsAndResumeGivesTheSameBytes) {
+  TempDir tmp;
+  const fs::path ref = tmp / "ref", out = tmp / "term";
+  run_ok(ref, tmp.path());
+  const pid_t pid = spawn({"run", protocol_case().string(), "--out", out.string()}, tmp / "term.log");
+  ASSERT_GT(pid, 0);
+  bool sent = false;
+  int status = 0;
+  std::int64_t step_when_sent = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) break;  // ended by itself: too late
+    if (fs::exists(out / "checkpoint.bin")) {
+      try {
+        const cli::Checkpoint c = cli::read_checkpoint(out / "checkpoint.bin");
+        if (c.book.stage_index == 3 && c.book.stage_begun) {
+          step_when_sent = c.world.counters.step;
+          kill(pid, SIGTERM);
+          waitpid(pid, &status, 0);
+          sent = true;
+          break;
+        }
+      } catch (const cli::CheckpointError&) {
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  const std::string log = read_text(tmp / "term.log");
+  ASSERT_TRUE(sent) << "the run ended before the shear stage: " << log;
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << log;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_NE(log.find("interrupted (SIGTERM) after step"), std::string::npos) << log;
+  EXPECT_NE(log.find("--resume"), std::string::npos) << log;
+  // The checkpoint is of the last step, not the last periodic one.
+  const cli::Checkpoint c = cli::read_checkpoint(out / "checkpoint.bin");
+  EXPECT_GE(c.world.counters.step, step_when_sent);
+  EXPECT_NE(log.find("after step " + std::to_string(c.world.counters.step) + ";"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "series.csv.tmp"));
+  run_ok(out, tmp.path(), {"--resume"});
+  expect_same_tree(ref, out);
+}
+
 // [output] every, layer_height, checkpoint_every = 0 on a short protocol.
 TEST(cli_protocol, OutputKeysSetRowsLayersAndCheckpoints) {
   TempDir tmp;
