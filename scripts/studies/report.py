@@ -150,6 +150,18 @@ def section_fig11_12(st, R, L):
     if spreads:
         L.append("- p* range during the shear (max - min): " + ", ".join(f"sigma* {a:g}: {f(b)}" for a, b, _ in spreads)
                  + ".")
+    # The yield point is the peak of q*; where the largest q* is the test's last row, q* was still
+    # rising: no peak within the test, and the "yield" values above are a lower bound.
+    no_peak = []
+    for r in rows:
+        s = st.series(r[0], "shear")
+        if s and len(s["q_star"]) >= 3 and int(np.nanargmax(s["q_star"])) >= len(s["q_star"]) - 2:
+            no_peak.append(r[1])
+    _verdict(L, not no_peak,
+             "q* peaks within the test (paper: a peak at small strain, then softening)" +
+             (": not at sigma* = " + ", ".join(f"{x:g}" for x in sorted(no_peak)) +
+              ", where q* still rises at the end of the test; their 'yield' row is its last row, a lower bound."
+              if no_peak else f" at every sigma* ({len(rows)})."))
     dil = {r[1]: r[8] for r in rows}   # d eps_p < 0: dilation (compression positive)
     low = [s for s in (-0.1, 0.0) if s in dil]
     high = [s for s in (0.1, 0.2) if s in dil]
