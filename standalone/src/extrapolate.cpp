@@ -35,6 +35,13 @@ Ranges ranges_of(const Parts* parts, std::size_t n_contacts) {
   return r;
 }
 
+// f(g, begin, end) for each range, side by side on threads when there are several.
+template <class F>
+void for_each_range(const Ranges& R, F&& f) {
+#pragma omp parallel for num_threads(R.n()) schedule(static, 1) if (R.n() > 1)
+  for (int g = 0; g < R.n(); ++g) f(g, R.bounds[g], R.bounds[g + 1]);
+}
+
 }  // namespace
 
 void drift_begin(DriftState& st, std::size_t n_contacts) {
@@ -66,8 +73,7 @@ void move_range(std::vector<Contact>& contacts, const std::vector<Constraint>& c
 void move_along(std::vector<Contact>& contacts, const std::vector<Constraint>& cs, const SolveLaws& L,
                 const double* d, double alpha, const Parts* parts) {
   const Ranges R = ranges_of(parts, cs.size());
-#pragma omp parallel for num_threads(R.n()) schedule(static, 1) if (R.n() > 1)
-  for (int g = 0; g < R.n(); ++g) move_range(contacts, cs, L, d, alpha, R.bounds[g], R.bounds[g + 1]);
+  for_each_range(R, [&](int, std::size_t b, std::size_t e) { move_range(contacts, cs, L, d, alpha, b, e); });
 }
 
 bool follow_drift(DriftState& st, int sweep, std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
@@ -79,29 +85,28 @@ bool follow_drift(DriftState& st, int sweep, std::vector<Contact>& contacts, con
   double* x = st.x.data();
   double* d_prev = st.d_prev.data();
   if (phase == kDriftPeriod - 2) {  // before the first measured sweep
-#pragma omp parallel for num_threads(n) schedule(static, 1) if (n > 1)
-    for (int g = 0; g < n; ++g)
-      for (std::size_t k = R.bounds[g]; k < R.bounds[g + 1]; ++k)
+    for_each_range(R, [&](int, std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k)
         for (int q = 0; q < 3; ++q) x[3 * k + q] = contacts[k].impulse[q];
+    });
     return false;
   }
   if (phase == kDriftPeriod - 1) {  // the first measured sweep: d_prev
-#pragma omp parallel for num_threads(n) schedule(static, 1) if (n > 1)
-    for (int g = 0; g < n; ++g)
-      for (std::size_t k = R.bounds[g]; k < R.bounds[g + 1]; ++k)
+    for_each_range(R, [&](int, std::size_t b, std::size_t e) {
+      for (std::size_t k = b; k < e; ++k)
         for (int q = 0; q < 3; ++q) {
           const double p = contacts[k].impulse[q];
           d_prev[3 * k + q] = p - x[3 * k + q];
           x[3 * k + q] = p;
         }
+    });
     return false;
   }
   // The second measured sweep: d (kept in x), compared with d_prev.
   std::vector<std::array<double, 3>> sums(static_cast<std::size_t>(n), {0.0, 0.0, 0.0});
-#pragma omp parallel for num_threads(n) schedule(static, 1) if (n > 1)
-  for (int g = 0; g < n; ++g) {
+  for_each_range(R, [&](int g, std::size_t b, std::size_t e) {
     double dd = 0.0, dp = 0.0, pp = 0.0;
-    for (std::size_t k = R.bounds[g]; k < R.bounds[g + 1]; ++k)
+    for (std::size_t k = b; k < e; ++k)
       for (int q = 0; q < 3; ++q) {
         const double dq = contacts[k].impulse[q] - x[3 * k + q];
         const double pq = d_prev[3 * k + q];
@@ -111,7 +116,7 @@ bool follow_drift(DriftState& st, int sweep, std::vector<Contact>& contacts, con
         x[3 * k + q] = dq;
       }
     sums[g] = {dd, dp, pp};
-  }
+  });
   double dd = sums[0][0], dp = sums[0][1], pp = sums[0][2];
   for (int g = 1; g < n; ++g) {
     dd += sums[g][0];

@@ -215,10 +215,7 @@ void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vec
 
 void warm_start_parts(const WorldState& s, const std::vector<Constraint>& cs, const Parts& parts,
                       std::vector<SolverBody>& bodies, bool parallel) {
-  const int P = parts.n;
-#pragma omp parallel for num_threads(P) schedule(static, 1) if (parallel)
-  for (int g = 0; g < P; ++g) {
-    const std::size_t b = parts.begin[g], e = parts.begin[g + 1];
+  for_each_part(parts, parallel, [&](int, std::size_t b, std::size_t e) {
     for_each_in_order(e - b, [&](std::size_t k) __attribute__((always_inline)) {
       const std::size_t idx = b + k;
       if (!parts.inside[idx]) return;
@@ -226,7 +223,7 @@ void warm_start_parts(const WorldState& s, const std::vector<Constraint>& cs, co
       const double* p = s.contacts[idx].impulse;
       apply(c, p[0], p[1], p[2], bodies[c.a], bodies[c.b]);
     });
-  }
+  });
   for (const std::uint32_t idx : parts.separator) {
     const Constraint& c = cs[idx];
     const double* p = s.contacts[idx].impulse;
@@ -377,20 +374,17 @@ namespace {
 template <bool kRelaxed>
 void sweep_parts_t(Contact* ct, const Constraint* cc, SolverBody* body, const SolveLaws& L, const Parts& parts,
                    double relax, bool parallel) {
-  const int P = parts.n;
   const std::uint8_t* inside = parts.inside.data();
   // The parts' inside contacts touch disjoint bodies (parts.hpp): side by side.
-#pragma omp parallel for num_threads(P) schedule(static, 1) if (parallel)
-  for (int g = 0; g < P; ++g) {
-    const std::size_t b = parts.begin[g], e = parts.begin[g + 1];
+  for_each_part(parts, parallel, [&](int, std::size_t b, std::size_t e) {
 #if defined(CEMCD_SWEEP_AVX2)
     if (cpu_has_avx2()) {
       sweep_avx2<kRelaxed, true>(ct + b, cc + b, body, e - b, L, relax, inside + b);
-      continue;
+      return;
     }
 #endif
     sweep_baseline<kRelaxed, true>(ct + b, cc + b, body, e - b, L, relax, inside + b);
-  }
+  });
   // Then the contacts between parts, one after the other.
   for (const std::uint32_t idx : parts.separator) update<kRelaxed>(cc[idx], ct[idx], body, L, relax);
 }
@@ -527,21 +521,18 @@ Residual check(const std::vector<Contact>& contacts, const std::vector<Constrain
 
 Residual check_parts(const std::vector<Contact>& contacts, const std::vector<Constraint>& cs,
                      const std::vector<SolverBody>& bodies, const SolveLaws& L, const Parts& parts, bool parallel) {
-  const int P = parts.n;
-  std::vector<CheckSums> part(static_cast<std::size_t>(P) + 1);
+  std::vector<CheckSums> part(static_cast<std::size_t>(parts.n) + 1);
   const std::uint8_t* inside = parts.inside.data();
-#pragma omp parallel for num_threads(P) schedule(static, 1) if (parallel)
-  for (int g = 0; g < P; ++g) {
-    const std::size_t b = parts.begin[g], e = parts.begin[g + 1];
+  for_each_part(parts, parallel, [&](int g, std::size_t b, std::size_t e) {
 #if defined(CEMCD_SWEEP_AVX2)
     if (cpu_has_avx2()) {
       part[g] = check_range_avx2(contacts, cs, bodies, L, inside, b, e);
-      continue;
+      return;
     }
 #endif
     part[g] = check_range_baseline(contacts, cs, bodies, L, inside, b, e);
-  }
-  for (const std::uint32_t idx : parts.separator) check_one(cs[idx], contacts[idx], bodies, L, part[P]);
+  });
+  for (const std::uint32_t idx : parts.separator) check_one(cs[idx], contacts[idx], bodies, L, part.back());
   // Added in part order, the separator last: the same bits on any number of threads.
   CheckSums all = part[0];
   for (std::size_t g = 1; g < part.size(); ++g) {

@@ -39,4 +39,12 @@ struct Parts {
 // Split the contacts of s (with this step's constraints cs) into n_parts >= 2.
 void build_parts(const WorldState& s, const std::vector<Constraint>& cs, int n_parts, Parts& out);
 
+// f(g, begin, end) for every part g and its contact index range, on
+// parts.n OpenMP threads when `parallel` (one after the other otherwise).
+template <class F>
+void for_each_part(const Parts& parts, bool parallel, F&& f) {
+#pragma omp parallel for num_threads(parts.n) schedule(static, 1) if (parallel)
+  for (int g = 0; g < parts.n; ++g) f(g, parts.begin[g], parts.begin[g + 1]);
+}
+
 }  // namespace cemcd::detail
