@@ -329,26 +329,22 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
   return pid;
 }
 
-// SIGKILL once a checkpoint inside the shear stage exists, then --resume.
-TEST(cli_protocol, KillAndResumeGivesTheSameBytes) {
-  TempDir tmp;
-  const fs::path ref = tmp / "ref", out = tmp / "killed";
-  run_ok(ref, tmp.path());
-  const pid_t pid = spawn({"run", protocol_case().string(), "--out", out.string()}, tmp / "killed.log");
-  ASSERT_GT(pid, 0);
-  bool killed = false;
-  int status = 0;
+// Sends `sig` to the run `pid` (writing into `out`) once a checkpoint inside
+// the shear stage (stage 4) exists, and waits for it to end. False if the run
+// ended by itself first or nothing came within 2 minutes. *step: the
+// checkpoint's step when the signal was sent.
+bool signal_inside_shear(pid_t pid, const fs::path& out, int sig, int* status, std::int64_t* step) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (std::chrono::steady_clock::now() < deadline) {
-    if (waitpid(pid, &status, WNOHANG) == pid) break;  // ended by itself: too late to kill
+    if (waitpid(pid, status, WNOHANG) == pid) return false;  // ended by itself: too late
     if (fs::exists(out / "checkpoint.bin")) {
       try {
         const cli::Checkpoint c = cli::read_checkpoint(out / "checkpoint.bin");
         if (c.book.stage_index == 3 && c.book.stage_begun) {
-          kill(pid, SIGKILL);
-          waitpid(pid, &status, 0);
-          killed = WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
-          break;
+          *step = c.world.counters.step;
+          kill(pid, sig);
+          waitpid(pid, status, 0);
+          return true;
         }
       } catch (const cli::CheckpointError&) {
         // read while being replaced (rename is atomic, so this should not happen): try again
@@ -356,6 +352,20 @@ TEST(cli_protocol, KillAndResumeGivesTheSameBytes) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
+  return false;
+}
+
+// SIGKILL once a checkpoint inside the shear stage exists, then --resume.
+TEST(cli_protocol, KillAndResumeGivesTheSameBytes) {
+  TempDir tmp;
+  const fs::path ref = tmp / "ref", out = tmp / "killed";
+  run_ok(ref, tmp.path());
+  const pid_t pid = spawn({"run", protocol_case().string(), "--out", out.string()}, tmp / "killed.log");
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  std::int64_t step = 0;
+  const bool killed = signal_inside_shear(pid, out, SIGKILL, &status, &step) && WIFSIGNALED(status) &&
+                      WTERMSIG(status) == SIGKILL;
   ASSERT_TRUE(killed) << "the run was not killed inside the shear stage: " << read_text(tmp / "killed.log");
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "series.csv.tmp"));
@@ -373,27 +383,9 @@ TEST(cli_protocol, SigtermCheckpointsAndResumeGivesTheSameBytes) {
   run_ok(ref, tmp.path());
   const pid_t pid = spawn({"run", protocol_case().string(), "--out", out.string()}, tmp / "term.log");
   ASSERT_GT(pid, 0);
-  bool sent = false;
   int status = 0;
   std::int64_t step_when_sent = 0;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (waitpid(pid, &status, WNOHANG) == pid) break;  // ended by itself: too late
-    if (fs::exists(out / "checkpoint.bin")) {
-      try {
-        const cli::Checkpoint c = cli::read_checkpoint(out / "checkpoint.bin");
-        if (c.book.stage_index == 3 && c.book.stage_begun) {
-          step_when_sent = c.world.counters.step;
-          kill(pid, SIGTERM);
-          waitpid(pid, &status, 0);
-          sent = true;
-          break;
-        }
-      } catch (const cli::CheckpointError&) {
-      }
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
+  const bool sent = signal_inside_shear(pid, out, SIGTERM, &status, &step_when_sent);
   const std::string log = read_text(tmp / "term.log");
   ASSERT_TRUE(sent) << "the run ended before the shear stage: " << log;
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << log;
