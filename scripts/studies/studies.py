@@ -74,9 +74,13 @@ SCALES = {
         "steady_sigma": [0.02, 0.08, 0.15, 0.3],
         "steady_gamma_max": 2.5,
         "steady_coh_sigma": [0.02, 0.1, 0.3],
+        # A shear to gamma 2.5 takes ~90,000 steps at ~0.15 s: a checkpoint every 2,000 (~5 min, 2.3 MB) loses
+        # little to a stop (the default 20,000 would lose up to an hour).
+        "steady_checkpoint_every": 2000,
         "surface": {0.1: [-0.1, 0.0, 0.1, 0.3], 1.0: [-0.1, 0.0, 0.3, 1.0]},
-        # As the small scale: the convergence study finds dt = 0.004 and 0.001 <d> / v_wall within the seed
-        # scatter of 0.002 (results/small/report.md), and the cost is proportional to the number of steps.
+        # As the small scale. The convergence study (results/small/report.md) finds that dt = 0.004 and
+        # 0.001 <d> / v_wall move peak q* and the void ratio by more than the seed scatter of 3 seeds at 0.002
+        # (the scatter of the band thickness and of q*/p* covers them); 0.002 is the middle of the three.
         "shear_step_fraction": 0.002,
         "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
                  "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
@@ -218,7 +222,8 @@ def build_runs(scale: str) -> list[Run]:
         for s in sigmas:
             name = f"steady_{mat}_s{fmt_sigma(s)}"
             stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
-            runs.append(Run(name, "steady", _from_case(ref[mat], mat, stages, TEST_SOLVER), [ref[mat]],
+            case = _from_case(ref[mat], mat, stages, TEST_SOLVER, P.get("steady_checkpoint_every", 20000))
+            runs.append(Run(name, "steady", case, [ref[mat]],
                             {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))
 
     # (e) Fig. 19: yield surfaces of denser samples (0.01: the yield tests above).

@@ -11,6 +11,7 @@
 #include "impl.hpp"
 #include "integrate.hpp"
 #include "nlgs.hpp"
+#include "passes.hpp"
 
 namespace cemcd {
 
@@ -36,29 +37,10 @@ StepReport World::step() {
   const bool follow = st.extrapolate > 0.0;
   if (follow) m.free_bodies = s.disks.solver;
   detail::prepare(s, m.constraints);
-  const bool split = st.threads > 1;  // solver.threads: the contacts in slabs (parts.hpp)
-  if (split) detail::build_parts(s, m.constraints, st.threads, m.parts);
-  auto warm_start = [&] {
-    if (split) {
-      detail::warm_start_parts(s, m.constraints, m.parts, s.disks.solver);
-    } else {
-      detail::warm_start(s, m.constraints, s.disks.solver);
-    }
-  };
-  warm_start();
-  const detail::SolveLaws laws = detail::solve_laws(s);
+  const detail::Passes passes(s, m.constraints, m.parts);
+  passes.warm_start();
+  const detail::SolveLaws& laws = passes.laws;
   const std::size_t n_active = detail::count_active(m.constraints);
-  auto sweep = [&] {
-    if (split) {
-      detail::sweep_parts(s.contacts, m.constraints, s.disks.solver, laws, m.parts, st.relax);
-    } else {
-      detail::sweep(s.contacts, m.constraints, s.disks.solver, laws, st.relax);
-    }
-  };
-  auto check = [&] {
-    return split ? detail::check_parts(s.contacts, m.constraints, s.disks.solver, laws, m.parts)
-                 : detail::check(s.contacts, m.constraints, s.disks.solver, laws);
-  };
 
   // 5. solve: NLGS sweeps, convergence checked by a separate pass
   if (n_active == 0) {
@@ -66,11 +48,11 @@ StepReport World::step() {
   }
   if (follow) detail::drift_begin(m.drift, s.contacts.size());
   while (!rep.converged && rep.iterations < st.max_iter) {
-    sweep();
+    passes.sweep();
     ++rep.iterations;
     if (rep.iterations == 1 || rep.iterations % st.check_every == 0 ||
         rep.iterations == st.max_iter) {
-      const detail::Residual r = check();
+      const detail::Residual r = passes.check();
       rep.residual_qm = r.qm;
       rep.residual_max = r.max;
       rep.n_open = r.open;
@@ -81,9 +63,9 @@ StepReport World::step() {
     }
     if (follow && !rep.converged &&
         detail::follow_drift(m.drift, rep.iterations, s.contacts, m.constraints, laws, st.extrapolate,
-                             split ? &m.parts : nullptr)) {
+                             passes.parts)) {
       s.disks.solver = m.free_bodies;  // velocities consistent with the moved impulses
-      warm_start();
+      passes.warm_start();
     }
   }
   if (!rep.converged) ++s.counters.unconverged_steps;
@@ -130,17 +112,9 @@ std::int64_t World::benchmark_sweeps(int sweeps) {
     for (int q = 0; q < 3; ++q) saved_p[k][q] = s.contacts[k].impulse[q];
   detail::free_velocities(s);
   detail::prepare(s, m.constraints);
-  const detail::SolveLaws laws = detail::solve_laws(s);
-  if (s.solver.threads > 1) {
-    detail::build_parts(s, m.constraints, s.solver.threads, m.parts);
-    detail::warm_start_parts(s, m.constraints, m.parts, s.disks.solver);
-    for (int k = 0; k < sweeps; ++k)
-      detail::sweep_parts(s.contacts, m.constraints, s.disks.solver, laws, m.parts, s.solver.relax);
-  } else {
-    detail::warm_start(s, m.constraints, s.disks.solver);
-    for (int k = 0; k < sweeps; ++k)
-      detail::sweep(s.contacts, m.constraints, s.disks.solver, laws, s.solver.relax);
-  }
+  const detail::Passes passes(s, m.constraints, m.parts);
+  passes.warm_start();
+  for (int k = 0; k < sweeps; ++k) passes.sweep();
   const std::size_t n_active = detail::count_active(m.constraints);
   s.disks.solver = saved;
   for (std::size_t k = 0; k < s.contacts.size(); ++k)
