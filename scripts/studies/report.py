@@ -286,6 +286,13 @@ def section_fig19(st, R, L):
         rr = sorted(by[d], key=lambda r: r[1])
         L.append(f"- densified at sigma* = {d:g} (e = {f(rr[0][-1])}): yield (p*, q*) = " +
                  ", ".join(f"({f(r[5])}, {f(r[6])}) at sigma* {r[1]:g}" for r in rr) + ".")
+    torn = [(r, st.value(r[0], "shear", "void_ratio"), st.value(r[0], "shear", "gamma")) for r in rows]
+    torn = [t for t in torn if t[1] > 5]
+    if torn:
+        L.append("- no yield point where the sample tore apart in the shear (void ratio over 5 at its end: the "
+                 "pulling top wall left with the disks bonded to it): " +
+                 ", ".join(f"{r[0]} (sigma* {r[1]:g}: e = {f(r[11])} confined, {f(e)} at gamma {f(g)})"
+                           for r, e, g in torn) + ".")
     common = None
     for d in by:
         s = {r[1] for r in by[d]}
