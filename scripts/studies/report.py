@@ -202,7 +202,7 @@ def section_fig13_18(st, R, L):
         _verdict(L, all(b > 1.1 for b in low) if low else None,
                  "a peak above the residual strength (ratio > 1.1) at sigma* <= 0.15.")
         vol = [(r[2], r[10]) for r in cem]
-        _verdict(L, all(b[1] <= a[1] + 1e-3 for a, b in zip(vol, vol[1:])),
+        _verdict(L, all(b[1] <= a[1] + 1e-3 for a, b in zip(vol, vol[1:])) if len(vol) >= 2 else None,
                  "steady void ratio (volume) larger at lower sigma*: " + ", ".join(f"{f(b)} at {a:g}" for a, b in vol)
                  + ".")
         gm = st.manifest["params"]["steady_gamma_max"]
@@ -238,7 +238,8 @@ def section_fig13_18(st, R, L):
                  f"paper: band ~{R.value('band_thickness_min')} <d> at sigma* -> 0; here: {f(H[s0])} <d> at "
                  f"sigma* = {s0:g} (within 5 <d>?).")
         ss = sorted(H)
-        _verdict(L, all(H[b] >= H[a] - 1 for a, b in zip(ss, ss[1:])), "H grows with sigma*.")
+        _verdict(L, all(H[b] >= H[a] - 1 for a, b in zip(ss, ss[1:])) if len(ss) >= 2 else None,
+                 "H grows with sigma*" + ("." if len(ss) >= 2 else " (one test)."))
         if 0.02 in I:
             ref = R.d["inertia_number_at_0p02"]
             _verdict(L, ref["min"] <= I[0.02] <= ref["max"],
@@ -255,7 +256,8 @@ def section_fig13_18(st, R, L):
         spread = max(be) - min(be)
         L.append(f"- here: band e at the steady state {', '.join(f(x) for x in be)} (spread {f(spread)}); "
                  f"cohesionless {f(ce)}.")
-        _verdict(L, spread < 0.05, "the same band void ratio for all sigma* (spread < 0.05).")
+        _verdict(L, spread < 0.05 if len(be) >= 2 else None,
+                 "the same band void ratio for all sigma* (spread < 0.05)" + ("." if len(be) >= 2 else " (one test)."))
         if not math.isnan(ce):
             _verdict(L, all(abs(x - ce) < 0.05 for x in be), "equal to the cohesionless steady-state value (within 0.05).")
 

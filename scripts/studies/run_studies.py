@@ -243,7 +243,10 @@ def main(argv=None) -> int:
             print(f"run_studies: no cemcd binary at {a.cemcd} (build first: scripts/setup.sh)", file=sys.stderr)
             return 1
         t0 = time.time()
-        ok = Runner(a.cemcd, out, a.jobs, {r.name: r.deps for r in all_runs}).run_all(runs)
+        try:
+            ok = Runner(a.cemcd, out, a.jobs, {r.name: r.deps for r in all_runs}).run_all(runs)
+        except KeyboardInterrupt:  # the runs are stopped and their time kept (run_all)
+            return 130
         log(f"runs finished in {time.time() - t0:.1f} s")
     if not a.no_report:
         import plots
