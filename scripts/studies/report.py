@@ -291,8 +291,9 @@ def section_fig19(st, R, L):
     torn = [(r, st.value(r[0], "shear", "void_ratio"), st.value(r[0], "shear", "gamma")) for r in rows]
     torn = [t for t in torn if t[1] > 5]
     if torn:
-        L.append("- no yield point where the sample tore apart in the shear (void ratio over 5 at its end: the "
-                 "pulling top wall left with the disks bonded to it): " +
+        L.append("- no yield point where the sample tore apart in the shear (void ratio over 5 at its end: past "
+                 "its peak the pulling top wall ran away with the disks bonded to it; the peak lies inside the "
+                 "first 0.005 of gamma, before the first series row; see the README): " +
                  ", ".join(f"{r[0]} (sigma* {r[1]:g}: e = {f(r[11])} confined, {f(e)} at gamma {f(g)})"
                            for r, e, g in torn) + ".")
     common = None
