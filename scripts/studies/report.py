@@ -289,7 +289,7 @@ def section_fig19(st, R, L):
         L.append(f"- densified at sigma* = {d:g} (e = {f(rr[0][-1])}): yield (p*, q*) = " +
                  ", ".join(f"({f(r[5])}, {f(r[6])}) at sigma* {r[1]:g}" for r in rr) + ".")
     torn = [(r, st.value(r[0], "shear", "void_ratio"), st.value(r[0], "shear", "gamma")) for r in rows]
-    torn = [t for t in torn if t[1] > 5]
+    torn = [t for t in torn if t[1] > 5 and not math.isfinite(t[0][6])]
     if torn:
         L.append("- no yield point where the sample tore apart in the shear (void ratio over 5 at its end: past "
                  "its peak the pulling top wall ran away with the disks bonded to it; the peak lies inside the "

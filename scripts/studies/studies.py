@@ -175,6 +175,15 @@ def _from_case(src: str, material: str, stages: list, solver: dict, checkpoint_e
     return case
 
 
+def _fine_rows(sigma: float, case: dict) -> dict:
+    """A yield test under tension: a series row every step. Its peak comes within a few steps (small scale,
+    sigma* = -0.05: at gamma 2.7e-4), after which the pulling wall runs away: with the default row every 0.005
+    of gamma the peak falls before the first row (README, "The studies")."""
+    if sigma < 0:
+        case["output"]["every"] = 1
+    return case
+
+
 def build_runs(scale: str) -> list[Run]:
     P = SCALES[scale]
     n = P["n"]
@@ -214,7 +223,7 @@ def build_runs(scale: str) -> list[Run]:
     for s in P["yield_sigma"]:
         name = f"yield_s{fmt_sigma(s)}"
         stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf, n)]
-        runs.append(Run(name, "yield", _from_case(ref["cem"], "cem", stages, TEST_SOLVER), [ref["cem"]],
+        runs.append(Run(name, "yield", _fine_rows(s, _from_case(ref["cem"], "cem", stages, TEST_SOLVER)), [ref["cem"]],
                         {"material": "cem", "sigma_star": s, "densify_sigma": 0.01}))
 
     # (d) steady state: confine + long shear; the cohesionless reference too.
@@ -232,7 +241,7 @@ def build_runs(scale: str) -> list[Run]:
         for s in sigmas:
             name = f"surf_d{fmt_sigma(dens)}_s{fmt_sigma(s)}"
             stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf, n)]
-            runs.append(Run(name, "surface", _from_case(src, "cem", stages, TEST_SOLVER), [src],
+            runs.append(Run(name, "surface", _fine_rows(s, _from_case(src, "cem", stages, TEST_SOLVER)), [src],
                             {"material": "cem", "sigma_star": s, "densify_sigma": dens}))
 
     # (f) convergence: 400 disks, shear at sigma* = 0.02, dt and tol varied, seeds.
