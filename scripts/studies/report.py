@@ -288,14 +288,16 @@ def section_fig19(st, R, L):
         rr = sorted(by[d], key=lambda r: r[1])
         L.append(f"- densified at sigma* = {d:g} (e = {f(rr[0][-1])}): yield (p*, q*) = " +
                  ", ".join(f"({f(r[5])}, {f(r[6])}) at sigma* {r[1]:g}" for r in rr) + ".")
-    torn = [(r, st.value(r[0], "shear", "void_ratio"), st.value(r[0], "shear", "gamma")) for r in rows]
-    torn = [t for t in torn if t[1] > 5 and not math.isfinite(t[0][6])]
+    # A test under tension whose sample tore apart (void ratio over 5 at its end) before its first series row.
+    torn = [r for r in rows if not math.isfinite(r[6]) and st.value(r[0], "shear", "void_ratio") > 5]
     if torn:
-        L.append("- no yield point where the sample tore apart in the shear (void ratio over 5 at its end: past "
-                 "its peak the pulling top wall ran away with the disks bonded to it; the peak lies inside the "
-                 "first 0.005 of gamma, before the first series row; see the README): " +
-                 ", ".join(f"{r[0]} (sigma* {r[1]:g}: e = {f(r[11])} confined, {f(e)} at gamma {f(g)})"
-                           for r, e, g in torn) + ".")
+        L.append("- no yield point where the sample tore apart in the shear: past its peak the pulling top wall "
+                 "ran away with the disks bonded to it, and the peak came before the first series row (a run "
+                 "made before the tests under tension wrote a row every step; see the README): " +
+                 ", ".join(f"{r[0]} (sigma* {r[1]:g}: e = {f(r[11])} confined"
+                           f"{' (torn already in the confinement)' if r[11] > 5 else ''}, "
+                           f"{f(st.value(r[0], 'shear', 'void_ratio'))} at gamma {f(st.value(r[0], 'shear', 'gamma'))})"
+                           for r in torn) + ".")
     common = None
     for d in by:
         s = {r[1] for r in by[d]}

@@ -175,10 +175,13 @@ def _from_case(src: str, material: str, stages: list, solver: dict, checkpoint_e
     return case
 
 
-def _fine_rows(sigma: float, case: dict) -> dict:
-    """A yield test under tension: a series row every step. Its peak comes within a few steps (small scale,
-    sigma* = -0.05: at gamma 2.7e-4), after which the pulling wall runs away: with the default row every 0.005
-    of gamma the peak falls before the first row (README, "The studies")."""
+def _yield_case(src: str, sigma: float, P: dict, sf: float, n: int) -> dict:
+    """A yield test (Figs. 11, 12 and 19): confinement, then a short shear, from sample `src`. Under tension it
+    writes a series row every step: its peak comes within a few steps (small scale, sigma* = -0.05: at gamma
+    2.7e-4), after which the pulling wall runs away, so with the default row every 0.005 of gamma the peak
+    falls before the first row (README, "The studies")."""
+    stages = [_test_confine(sigma, P), _shear(sigma, P["yield_gamma_max"], sf, n)]
+    case = _from_case(src, "cem", stages, TEST_SOLVER)
     if sigma < 0:
         case["output"]["every"] = 1
     return case
@@ -222,8 +225,7 @@ def build_runs(scale: str) -> list[Run]:
     # (c) yield tests: confine + short shear.
     for s in P["yield_sigma"]:
         name = f"yield_s{fmt_sigma(s)}"
-        stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf, n)]
-        runs.append(Run(name, "yield", _fine_rows(s, _from_case(ref["cem"], "cem", stages, TEST_SOLVER)), [ref["cem"]],
+        runs.append(Run(name, "yield", _yield_case(ref["cem"], s, P, sf, n), [ref["cem"]],
                         {"material": "cem", "sigma_star": s, "densify_sigma": 0.01}))
 
     # (d) steady state: confine + long shear; the cohesionless reference too.
@@ -240,8 +242,7 @@ def build_runs(scale: str) -> list[Run]:
         src = f"dens_cem_s{fmt_sigma(dens)}"
         for s in sigmas:
             name = f"surf_d{fmt_sigma(dens)}_s{fmt_sigma(s)}"
-            stages = [_test_confine(s, P), _shear(s, P["yield_gamma_max"], sf, n)]
-            runs.append(Run(name, "surface", _fine_rows(s, _from_case(src, "cem", stages, TEST_SOLVER)), [src],
+            runs.append(Run(name, "surface", _yield_case(src, s, P, sf, n), [src],
                             {"material": "cem", "sigma_star": s, "densify_sigma": dens}))
 
     # (f) convergence: 400 disks, shear at sigma* = 0.02, dt and tol varied, seeds.
