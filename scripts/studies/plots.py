@@ -230,6 +230,9 @@ def fig10(st, figdir):
     _save(fig, figdir / "fig10_k0.png")
 
 
+FIG11_EPS_Q_MAX = 0.01  # dimensionless: the x range of Fig. 11
+
+
 def fig11(st, figdir):
     h, rows = data_fig11(st)
     write_csv(figdir / "fig11_yield_tests.csv", h, rows)
@@ -238,15 +241,19 @@ def fig11(st, figdir):
     colors = _cmap([r[0][1] for r in runs.values()])
     for n, r in runs.items():
         c = colors[r[0][1]]
+        # The beginning of the shear, as in the paper's Fig. 11: the peaks come by eps_q ~1e-3, and a test
+        # torn under tension runs on to eps_q ~1e3, which would hide the others.
+        r = [row for row in r if row[h.index("eps_q")] <= FIG11_EPS_Q_MAX]
         eq = _col(r, h, "eps_q")
-        axs[0].plot(eq, _col(r, h, "q_star"), color=c, label=f"sigma* = {r[0][1]:g}")
+        axs[0].plot(eq, _col(r, h, "q_star"), color=c, label=f"sigma* = {runs[n][0][1]:g}")
         axs[1].plot(eq, _col(r, h, "p_star"), color=c)
         axs[2].plot(eq, _col(r, h, "eps_p"), color=c)
     for ax, yl in zip(axs, ("q*", "p*", "eps_p")):
         ax.set_xlabel("eps_q")
         ax.set_ylabel(yl)
+        ax.set_xlim(0, FIG11_EPS_Q_MAX)
     axs[0].legend(fontsize=7)
-    fig.suptitle("Fig. 11: yield tests (sample densified at sigma* = 0.01)")
+    fig.suptitle(f"Fig. 11: yield tests (sample densified at sigma* = 0.01), eps_q <= {FIG11_EPS_Q_MAX:g}")
     _save(fig, figdir / "fig11_yield_tests.png")
 
 

@@ -176,14 +176,14 @@ def _from_case(src: str, material: str, stages: list, solver: dict, checkpoint_e
 
 
 def _yield_case(src: str, sigma: float, P: dict, sf: float, n: int) -> dict:
-    """A yield test (Figs. 11, 12 and 19): confinement, then a short shear, from sample `src`. Under tension it
-    writes a series row every step: its peak comes within a few steps (small scale, sigma* = -0.05: at gamma
-    2.7e-4), after which the pulling wall runs away, so with the default row every 0.005 of gamma the peak
-    falls before the first row (README, "The studies")."""
+    """A yield test (Figs. 11, 12 and 19): confinement, then a short shear, from sample `src`. It writes a
+    series row every step: q* rises to its peak within a few steps (small scale: gamma 3e-4 to 5e-4 at
+    sigma* = -0.05 and 0) and is softening by gamma 1.5e-3, so the default row every 0.005 of gamma misses
+    the peak (it read q* = 0.0068 at sigma* = 0, where the peak is 0.044), and under tension the pulling
+    wall runs away after it (README, "The studies")."""
     stages = [_test_confine(sigma, P), _shear(sigma, P["yield_gamma_max"], sf, n)]
     case = _from_case(src, "cem", stages, TEST_SOLVER)
-    if sigma < 0:
-        case["output"]["every"] = 1
+    case["output"]["every"] = 1
     return case
 
 
