@@ -51,8 +51,8 @@ def data_fig10(st: Study):
             if st.done(n):
                 rows.append([mat, _sig(st, n), st.value(n, "confine", "p_star"), st.value(n, "confine", "q_star"),
                              st.value(n, "confine", "void_ratio"), st.value(n, "confine", "eps_p"),
-                             int(bool(st.stage(n, "confine").get("timed_out")))])
-    return ["material", "sigma_star", "p_star", "q_star", "void_ratio", "eps_p", "timed_out"], rows
+                             int(bool(st.stage(n, "confine").get("timed_out"))), int(st.torn(n, "confine"))])
+    return ["material", "sigma_star", "p_star", "q_star", "void_ratio", "eps_p", "timed_out", "torn"], rows
 
 
 def k0_slope(rows, mat="coh") -> float:
@@ -86,11 +86,12 @@ def yield_points(st: Study, names):
     for n in names:
         if not st.done(n):
             continue
+        # A sample torn in its confinement has nothing left to yield: no yield point.
+        peak = [nan] * 6 if st.torn(n, "confine") else [
+            st.value(n, "shear", k) for k in ("peak_p_star", "peak_q_star", "peak_eps_q", "d_eps_p", "d_eps_q",
+                                              "dilatancy_angle")]
         rows.append([n, _sig(st, n), float(st.meta(n).get("densify_sigma", nan)),
-                     st.value(n, "confine", "p_star"), st.value(n, "confine", "q_star"),
-                     st.value(n, "shear", "peak_p_star"), st.value(n, "shear", "peak_q_star"),
-                     st.value(n, "shear", "peak_eps_q"), st.value(n, "shear", "d_eps_p"),
-                     st.value(n, "shear", "d_eps_q"), st.value(n, "shear", "dilatancy_angle"),
+                     st.value(n, "confine", "p_star"), st.value(n, "confine", "q_star"), *peak,
                      st.value(n, "confine", "void_ratio")])
     return ["run", "sigma_star", "densify_sigma", "p_star_confined", "q_star_confined", "peak_p_star", "peak_q_star",
             "peak_eps_q", "d_eps_p", "d_eps_q", "dilatancy_angle_deg", "void_ratio_confined"], rows

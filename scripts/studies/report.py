@@ -94,15 +94,14 @@ def section_fig10(st, R, L):
              ", ".join(f"sigma* {r[1]:g}: ({f(r[2])}, {f(r[3])}; e = {f(r[4])}{', timed out' if r[6] else ''})"
                        for r in cem) + f"; cohesionless K0 slope "
              f"q*/p* = {f(kc)} (fit through the origin of {len([r for r in rows if r[0] == 'coh'])} points).")
-    lost = [r for r in rows if r[4] > 5]
+    lost = [r for r in rows if r[7]]
     if lost:
-        L.append("- the top wall lost the sample (void ratio over 5 at the end: the wall moved away instead of "
-                 "loading it) at " + ", ".join(f"{r[0]} sigma* {r[1]:g} (e = {f(r[4])})" for r in lost) +
+        L.append("- the top wall lost the sample (torn: the wall moved away instead of loading it) at " + ", ".join(f"{r[0]} sigma* {r[1]:g} (e = {f(r[4])})" for r in lost) +
                  ": at negative sigma* the wall pulls, and it holds only if the disks touching it are bonded to it "
                  "and those bonds, and the sample, resist the pull.")
     neg = [r for r in cem if r[1] < 0]
     if neg:
-        ok = [r for r in neg if not r[6] and r[4] <= 5]
+        ok = [r for r in neg if not r[6] and not r[7]]
         _verdict(L, len(ok) == len(neg), f"confinement at negative sigma* reached equilibrium in {len(ok)} of "
                                          f"{len(neg)} tests (the others stopped by max_time or lost the wall).")
     hi = [r for r in cem if r[2] > 0.2]
@@ -288,16 +287,19 @@ def section_fig19(st, R, L):
         rr = sorted(by[d], key=lambda r: r[1])
         L.append(f"- densified at sigma* = {d:g} (e = {f(rr[0][-1])}): yield (p*, q*) = " +
                  ", ".join(f"({f(r[5])}, {f(r[6])}) at sigma* {r[1]:g}" for r in rr) + ".")
-    # A test under tension whose sample tore apart (void ratio over 5 at its end) before its first series row.
-    torn = [r for r in rows if not math.isfinite(r[6]) and st.value(r[0], "shear", "void_ratio") > 5]
-    if torn:
-        L.append("- no yield point where the sample tore apart in the shear: past its peak the pulling top wall "
-                 "ran away with the disks bonded to it, and the peak came before the first series row (a run "
-                 "made before the tests under tension wrote a row every step; see the README): " +
-                 ", ".join(f"{r[0]} (sigma* {r[1]:g}: e = {f(r[11])} confined"
-                           f"{' (torn already in the confinement)' if r[11] > 5 else ''}, "
-                           f"{f(st.value(r[0], 'shear', 'void_ratio'))} at gamma {f(st.value(r[0], 'shear', 'gamma'))})"
-                           for r in torn) + ".")
+    # Tests under tension whose sample tore apart: in the confinement (no yield point), or in the shear
+    # after its peak (the yield point stands; the pulling wall then ran away with the disks bonded to it).
+    torn_confined = [r for r in rows if st.torn(r[0], "confine")]
+    torn_sheared = [r for r in rows if not st.torn(r[0], "confine") and st.torn(r[0], "shear")]
+    if torn_confined:
+        L.append("- no yield point where the sample tore apart already in its confinement (beyond its tensile "
+                 "strength): " + ", ".join(f"{r[0]} (sigma* {r[1]:g}: e = {f(r[11])} at the end of the "
+                                            f"confinement)" for r in torn_confined) + ".")
+    if torn_sheared:
+        L.append("- torn in the shear after the peak (the pulling top wall ran away with the disks bonded to "
+                 "it; the stage stops at 1.5 times its start height): " +
+                 ", ".join(f"{r[0]} (sigma* {r[1]:g}, at gamma {f(st.value(r[0], 'shear', 'gamma'))})"
+                           for r in torn_sheared) + ".")
     common = None
     for d in by:
         s = {r[1] for r in by[d]}

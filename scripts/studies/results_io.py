@@ -59,6 +59,14 @@ class Study:
             v = v.get("value")
         return math.nan if v is None else float(v)
 
+    def torn(self, name: str, kind: str) -> bool:
+        """Whether that stage's sample tore apart under tension: flagged by cemcd (max_height_ratio), or, in
+        runs made before the flag, a void ratio over 5 at its end."""
+        st = self.stage(name, kind)
+        if not st:
+            return False
+        return bool(st.get("torn", False)) or self.value(name, kind, "void_ratio") > 5
+
     # --- series.csv ---
     def series(self, name: str, stage_kind: str | None = None) -> dict:
         """Columns of series.csv as float arrays (empty cells: nan), 'stage' as strings;

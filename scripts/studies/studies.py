@@ -136,11 +136,20 @@ def _laws(material: str) -> dict:
     return {k: dict(v) for k, v in COHESIONLESS_LAWS.items()} if material == "coh" else {}
 
 
+# Under tension a stage stops once the top wall is 1.5 times as high as at its start: the sample has torn
+# and the wall leaves with its attached disks (a test that holds dilates by a few percent at most). Before
+# this, a torn paper-scale test ran on to its max_time, ~40 min of CPU with nothing left to measure.
+TORN_HEIGHT_RATIO = 1.5  # dimensionless
+
+
 def _confine(sigma: float, max_steps: int) -> dict:
     """Confinement, stopped at the equilibrium criterion or after about `max_steps` steps: max_time is
     max_steps dt with the stage's dt rule (0.05 <d> / v_ref, v_ref = sqrt(max(|sigma|, 0.01 scale) / rho))."""
     v_ref = math.sqrt(max(abs(sigma), 0.01) * STRESS_SCALE / DENSITY)
-    return {"kind": "confine", "sigma_star": sigma, "max_time": round(max_steps * 0.05 * D_MEAN / v_ref, 4)}
+    st = {"kind": "confine", "sigma_star": sigma, "max_time": round(max_steps * 0.05 * D_MEAN / v_ref, 4)}
+    if sigma < 0:
+        st["max_height_ratio"] = TORN_HEIGHT_RATIO
+    return st
 
 
 def _test_confine(sigma: float, P: dict) -> dict:
@@ -162,6 +171,8 @@ def _shear(sigma: float, gamma_max: float, step_fraction, n: int = 0) -> dict:
         # would take at the loosest height (timed_out in summary.json says it happened).
         v_wall = 0.01 * math.sqrt(max(abs(sigma), 0.02) * STRESS_SCALE / DENSITY)
         st["max_time"] = round(3 * gamma_max * _nominal_height(n) / v_wall, 1)
+    if sigma < 0:
+        st["max_height_ratio"] = TORN_HEIGHT_RATIO
     if step_fraction:
         st["step_fraction"] = step_fraction
     return st

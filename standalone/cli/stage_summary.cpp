@@ -50,13 +50,20 @@ ordered_json common(const World& world, const StageEnd& e) {
   return j;
 }
 
-void protocol_common(ordered_json& j, const StageEnd& e, const CaseDef& def, const StageProgress& p) {
+void protocol_common(ordered_json& j, const World& world, const StageEnd& e, const CaseDef& def,
+                     const StageProgress& p) {
   j["sigma_star"] = quantity(e.stage->spec.sigma_star, "dimensionless");
   j["sigma_wall"] = quantity(p.sigma_wall, "Pa");
   j["v_ref"] = quantity(p.v_ref, "m/s");
   j["stress_scale"] = quantity(def.stress_scale_pa, "Pa");
+  const bool torn = (p.kind == StageKind::Confine || p.kind == StageKind::Shear) &&
+                    stage_torn(world, e.stage->spec, p);
   j["timed_out"] = p.timed_out;
-  j["criterion_met"] = p.done && !p.timed_out;
+  if (std::isfinite(e.stage->spec.max_height_ratio)) {  // only where asked: other summaries keep their bytes
+    j["torn"] = torn;
+    j["max_height_ratio"] = quantity(e.stage->spec.max_height_ratio, "dimensionless");
+  }
+  j["criterion_met"] = p.done && !p.timed_out && !torn;
   j["max_time"] = quantity_if(std::isfinite(e.stage->spec.max_time), e.stage->spec.max_time, "s");
 }
 
@@ -78,7 +85,7 @@ std::string steps_stage_record(const World& world, const StageEnd& end) { return
 std::string protocol_stage_record(const World& world, const StageEnd& end, const CaseDef& def,
                                   const StageProgress& p) {
   ordered_json j = common(world, end);
-  protocol_common(j, end, def, p);
+  protocol_common(j, world, end, def, p);
   const StageSpec& spec = end.stage->spec;
   if (p.kind == StageKind::Aggregate) {
     const double ke = world.kinetic_energy();
@@ -105,7 +112,7 @@ std::string protocol_stage_record(const World& world, const StageEnd& end, const
 std::string shear_stage_record(const World& world, const StageEnd& end, const CaseDef& def,
                                const StageProgress& p, const ShearEnd& shear) {
   ordered_json j = common(world, end);
-  protocol_common(j, end, def, p);
+  protocol_common(j, world, end, def, p);
   const StageSpec& spec = end.stage->spec;
   const Observation& f = end.final_state;
   j["gamma"] = quantity(f.gamma, "dimensionless");

@@ -41,6 +41,10 @@ double rms_disk_speed(const World& world) {
   return mass > 0.0 ? std::sqrt(2.0 * world.kinetic_energy() / mass) : 0.0;
 }
 
+bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& p) {
+  return wall_height(world) > spec.max_height_ratio * p.height0;
+}
+
 double stage_gamma(const World& world, const StageProgress& p) {
   return (world.state().top.x_shift - p.x_shift0) / wall_height(world);
 }
@@ -162,6 +166,9 @@ bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws
       p.done = stage_gamma(world, p) >= spec.gamma_max;
       break;
   }
+  if (!p.done && (spec.kind == StageKind::Confine || spec.kind == StageKind::Shear) &&
+      stage_torn(world, spec, p))
+    p.done = true;  // torn (summary.json: torn, criterion not met)
   if (!p.done && world.time() - p.time0 >= spec.max_time) {
     p.done = true;
     p.timed_out = true;

@@ -440,6 +440,35 @@ TEST(cli_protocol, OutputKeysSetRowsLayersAndCheckpoints) {
   EXPECT_EQ(s.at("stages")[2].at("layer_height").at("value"), 0.02);
 }
 
+// A confinement and a shear pulling at sigma* = -1 (about ten times the
+// sample's tensile strength) tear the sample: with max_height_ratio each
+// stage stops at the first step past 1.5 times its start height, flagged
+// torn, its criterion not met, long before its max_time. The bottom wall is
+// at y = 0, so y_wall is the height.
+TEST(cli_protocol, TornSampleStopsItsStage) {
+  TempDir tmp;
+  const fs::path out = tmp / "out";
+  run_ok(out, tmp.path(),
+         {"--set", "stage.2.sigma_star=-1", "--set", "stage.2.max_height_ratio=1.5", "--set", "stage.3.sigma_star=-1",
+          "--set", "stage.3.max_height_ratio=1.5", "--set", "stage.3.max_time=20"});
+  const json s = json::parse(read_text(out / "summary.json"));
+  const auto& st = s.at("stages");
+  ASSERT_EQ(st.size(), 4u);
+  EXPECT_FALSE(st[1].contains("torn"));  // only where max_height_ratio is set
+  for (int k : {2, 3}) {
+    SCOPED_TRACE(st[k].at("kind").get<std::string>());
+    EXPECT_TRUE(st[k].at("torn").get<bool>());
+    EXPECT_FALSE(st[k].at("criterion_met").get<bool>());
+    EXPECT_FALSE(st[k].at("timed_out").get<bool>());
+    EXPECT_DOUBLE_EQ(st[k].at("max_height_ratio").at("value").get<double>(), 1.5);
+    const double ratio = st[k].at("y_wall").at("value").get<double>() /
+                         st[k - 1].at("y_wall").at("value").get<double>();
+    EXPECT_GT(ratio, 1.5);
+    EXPECT_LT(ratio, 2.0);
+    EXPECT_LT(st[k].at("time").at("value").get<double>(), 1.0);  // of max_time 20 s
+  }
+}
+
 TEST(cli_protocol, ResumeOfAnotherCaseIsRejected) {
   TempDir tmp;
   const fs::path out = tmp / "out";

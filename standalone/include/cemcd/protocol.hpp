@@ -47,6 +47,11 @@ struct StageSpec {
   // for sigma_wall <= 0, sigma_ref = max(|sigma_wall|, 0.02 scale) keeps the
   // rate of the sigma* = 0.02 test).
   double rate = 0.01;        // dimensionless
+  // Confine / shear: stop once the top wall is higher above the bottom wall
+  // than max_height_ratio times its height at the stage start. Under tension
+  // a torn sample lets the wall leave with the disks attached to it, and the
+  // stage would otherwise run on to max_time with nothing left to measure.
+  double max_height_ratio = std::numeric_limits<double>::infinity();  // dimensionless
 };
 
 // Default displacement per step / <d> at the stage's reference speed.
@@ -88,6 +93,8 @@ StageProgress begin_stage(World& world, const StageSpec& spec, const ProtocolLaw
 bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws,
                    StageProgress& progress);
 
+// Whether the stage's top wall is past max_height_ratio times its start height.
+bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& progress);
 // Shear strain of the stage so far: (x_shift - x_shift0) / height.
 double stage_gamma(const World& world, const StageProgress& progress);
 // Height of the top wall above the bottom wall, m.
