@@ -270,7 +270,9 @@ def build_runs(scale: str) -> list[Run]:
             solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"],
                       "extrapolate": TEST_SOLVER["extrapolate"]}
             stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
-            runs.append(Run(name, "conv", _from_case(src, "cem", stages, solver), [src],
+            case = _from_case(src, "cem", stages, solver)
+            case["output"]["every"] = 1  # its peak q* comes within a few steps, as in the yield tests
+            runs.append(Run(name, "conv", case, [src],
                             {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
                              "sigma_star": C["sigma"]}))
     return sorted(runs, key=_priority)
