@@ -122,6 +122,9 @@ def section_fig10(st, R, L):
                  f"{f(res1)} for a line ({len(lo)} points).")
 
 
+EARLY_EPS_Q = 0.01  # dimensionless: the beginning of the shear (Fig. 11's range)
+
+
 def section_fig11_12(st, R, L):
     _fig(L, "fig11_yield_tests", "Fig. 11: yield tests (q*, p*, eps_p against eps_q)")
     _fig(L, "fig12_yield_surface", "Fig. 12: stress paths, yield points, plastic strain vectors")
@@ -151,6 +154,11 @@ def section_fig11_12(st, R, L):
                  + ".")
     # The yield point is the peak of q*; where the largest q* is the test's last row, q* was still
     # rising: no peak within the test, and the "yield" values above are a lower bound.
+    no_yield = [r[1] for r in rows if not math.isfinite(r[6])]  # torn in the confinement
+    rows = [r for r in rows if math.isfinite(r[6])]
+    if no_yield:
+        L.append("- no yield point (the sample tore apart in its confinement) at sigma* = " +
+                 ", ".join(f"{x:g}" for x in no_yield) + "; the checks below leave it out.")
     no_peak = []
     for r in rows:
         s = st.series(r[0], "shear")
@@ -161,6 +169,21 @@ def section_fig11_12(st, R, L):
              (": not at sigma* = " + ", ".join(f"{x:g}" for x in sorted(no_peak)) +
               ", where q* still rises at the end of the test; their 'yield' row is its last row, a lower bound."
               if no_peak else f" at every sigma* ({len(rows)})."))
+    # The yield point is the largest q* of the test. Where it comes late, it is not the early "rigid" peak
+    # of the paper's Fig. 11 (at sigma* 0.2, a sample damaged in its confinement: a spike of the compaction).
+    late = []
+    for r in rows:
+        s = st.series(r[0], "shear")
+        if r[7] > EARLY_EPS_Q and s and len(s["q_star"]):
+            early = s["eps_q"] <= EARLY_EPS_Q
+            if early.any():
+                k = int(np.nanargmax(np.where(early, s["q_star"], -np.inf)))
+                late.append((r, s["q_star"][k], s["p_star"][k], s["eps_q"][k]))
+    if late:
+        L.append(f"- the largest q* comes late (eps_q > {EARLY_EPS_Q:g}) at " +
+                 ", ".join(f"sigma* {r[1]:g} (eps_q {f(r[7])}, p* {f(r[5])}); its early maximum is q* {f(q)} at "
+                           f"p* {f(p)}, eps_q {f(e)}" for r, q, p, e in late) +
+                 ": the yield point above is the largest q* of the test, as cemcd's summary defines it.")
     dil = {r[1]: r[8] for r in rows}   # d eps_p < 0: dilation (compression positive)
     low = [s for s in (-0.1, 0.0) if s in dil]
     high = [s for s in (0.1, 0.2) if s in dil]
@@ -302,7 +325,7 @@ def section_fig19(st, R, L):
                            for r in torn_sheared) + ".")
     common = None
     for d in by:
-        s = {r[1] for r in by[d]}
+        s = {r[1] for r in by[d] if math.isfinite(r[6])}  # with a yield point
         common = s if common is None else common & s
     if common and len(by) >= 2:
         s0 = sorted(common)[0]
