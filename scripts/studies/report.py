@@ -96,7 +96,8 @@ def section_fig10(st, R, L):
              f"q*/p* = {f(kc)} (fit through the origin of {len([r for r in rows if r[0] == 'coh'])} points).")
     lost = [r for r in rows if r[7]]
     if lost:
-        L.append("- the top wall lost the sample (torn: the wall moved away instead of loading it) at " + ", ".join(f"{r[0]} sigma* {r[1]:g} (e = {f(r[4])})" for r in lost) +
+        L.append("- the top wall lost the sample (torn: the wall moved away instead of loading it) at " +
+                 ", ".join(f"{r[0]} sigma* {r[1]:g} (e = {f(r[4])})" for r in lost) +
                  ": at negative sigma* the wall pulls, and it holds only if the disks touching it are bonded to it "
                  "and those bonds, and the sample, resist the pull.")
     neg = [r for r in cem if r[1] < 0]
@@ -120,9 +121,6 @@ def section_fig10(st, R, L):
         _verdict(L, res2 < 0.5 * res1 if res1 > 0 else None,
                  f"below p* = 0.2 the trajectory is curved: a parabola fits with {f(res2)} squared residual against "
                  f"{f(res1)} for a line ({len(lo)} points).")
-
-
-EARLY_EPS_Q = 0.01  # dimensionless: the beginning of the shear (Fig. 11's range)
 
 
 def section_fig11_12(st, R, L):
@@ -152,13 +150,13 @@ def section_fig11_12(st, R, L):
     if spreads:
         L.append("- p* range during the shear (max - min): " + ", ".join(f"sigma* {a:g}: {f(b)}" for a, b, _ in spreads)
                  + ".")
-    # The yield point is the peak of q*; where the largest q* is the test's last row, q* was still
-    # rising: no peak within the test, and the "yield" values above are a lower bound.
     no_yield = [r[1] for r in rows if not math.isfinite(r[6])]  # torn in the confinement
     rows = [r for r in rows if math.isfinite(r[6])]
     if no_yield:
         L.append("- no yield point (the sample tore apart in its confinement) at sigma* = " +
                  ", ".join(f"{x:g}" for x in no_yield) + "; the checks below leave it out.")
+    # The yield point is the peak of q*; where the largest q* is the test's last row, q* was still
+    # rising: no peak within the test, and the "yield" values above are a lower bound.
     no_peak = []
     for r in rows:
         s = st.series(r[0], "shear")
@@ -174,13 +172,13 @@ def section_fig11_12(st, R, L):
     late = []
     for r in rows:
         s = st.series(r[0], "shear")
-        if r[7] > EARLY_EPS_Q and s and len(s["q_star"]):
-            early = s["eps_q"] <= EARLY_EPS_Q
+        if r[7] > plots.FIG11_EPS_Q_MAX and s and len(s["q_star"]):
+            early = s["eps_q"] <= plots.FIG11_EPS_Q_MAX
             if early.any():
                 k = int(np.nanargmax(np.where(early, s["q_star"], -np.inf)))
                 late.append((r, s["q_star"][k], s["p_star"][k], s["eps_q"][k]))
     if late:
-        L.append(f"- the largest q* comes late (eps_q > {EARLY_EPS_Q:g}) at " +
+        L.append(f"- the largest q* comes late (eps_q > {plots.FIG11_EPS_Q_MAX:g}) at " +
                  ", ".join(f"sigma* {r[1]:g} (eps_q {f(r[7])}, p* {f(r[5])}); its early maximum is q* {f(q)} at "
                            f"p* {f(p)}, eps_q {f(e)}" for r, q, p, e in late) +
                  ": the yield point above is the largest q* of the test, as cemcd's summary defines it.")

@@ -178,11 +178,16 @@ def _shear(sigma: float, gamma_max: float, step_fraction, n: int = 0) -> dict:
     return st
 
 
-def _from_case(src: str, material: str, stages: list, solver: dict, checkpoint_every: int = 20000) -> dict:
+def _from_case(src: str, material: str, stages: list, solver: dict, checkpoint_every: int = 20000,
+               rows_every_step: bool = False) -> dict:
+    """A test from sample `src`. rows_every_step: a series row every step (tests whose q* peaks within their
+    first few steps), else each stage kind's default rows."""
     case = {"sample": {"from": f"../runs/{src}"}, "solver": dict(solver)}
     case.update(_laws(material))
     case["stage"] = stages
     case["output"] = {"checkpoint_every": checkpoint_every}
+    if rows_every_step:
+        case["output"]["every"] = 1
     return case
 
 
@@ -193,9 +198,7 @@ def _yield_case(src: str, sigma: float, P: dict, sf: float, n: int) -> dict:
     the peak (it read q* = 0.0068 at sigma* = 0, where the peak is 0.044), and under tension the pulling
     wall runs away after it (README, "The studies")."""
     stages = [_test_confine(sigma, P), _shear(sigma, P["yield_gamma_max"], sf, n)]
-    case = _from_case(src, "cem", stages, TEST_SOLVER)
-    case["output"]["every"] = 1
-    return case
+    return _from_case(src, "cem", stages, TEST_SOLVER, rows_every_step=True)
 
 
 def build_runs(scale: str) -> list[Run]:
@@ -270,8 +273,8 @@ def build_runs(scale: str) -> list[Run]:
             solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"],
                       "extrapolate": TEST_SOLVER["extrapolate"]}
             stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
-            case = _from_case(src, "cem", stages, solver)
-            case["output"]["every"] = 1  # its peak q* comes within a few steps, as in the yield tests
+            # Its peak q* comes within a few steps, as in the yield tests.
+            case = _from_case(src, "cem", stages, solver, rows_every_step=True)
             runs.append(Run(name, "conv", case, [src],
                             {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
                              "sigma_star": C["sigma"]}))

@@ -56,8 +56,7 @@ void protocol_common(ordered_json& j, const World& world, const StageEnd& e, con
   j["sigma_wall"] = quantity(p.sigma_wall, "Pa");
   j["v_ref"] = quantity(p.v_ref, "m/s");
   j["stress_scale"] = quantity(def.stress_scale_pa, "Pa");
-  const bool torn = (p.kind == StageKind::Confine || p.kind == StageKind::Shear) &&
-                    stage_torn(world, e.stage->spec, p);
+  const bool torn = stage_torn(world, e.stage->spec, p);
   j["timed_out"] = p.timed_out;
   if (std::isfinite(e.stage->spec.max_height_ratio)) {  // only where asked: other summaries keep their bytes
     j["torn"] = torn;

@@ -42,7 +42,8 @@ double rms_disk_speed(const World& world) {
 }
 
 bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& p) {
-  return wall_height(world) > spec.max_height_ratio * p.height0;
+  const bool wall_stage = spec.kind == StageKind::Confine || spec.kind == StageKind::Shear;
+  return wall_stage && wall_height(world) > spec.max_height_ratio * p.height0;
 }
 
 double stage_gamma(const World& world, const StageProgress& p) {
@@ -166,9 +167,7 @@ bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws
       p.done = stage_gamma(world, p) >= spec.gamma_max;
       break;
   }
-  if (!p.done && (spec.kind == StageKind::Confine || spec.kind == StageKind::Shear) &&
-      stage_torn(world, spec, p))
-    p.done = true;  // torn (summary.json: torn, criterion not met)
+  if (!p.done && stage_torn(world, spec, p)) p.done = true;  // summary.json: torn, criterion not met
   if (!p.done && world.time() - p.time0 >= spec.max_time) {
     p.done = true;
     p.timed_out = true;

@@ -93,7 +93,8 @@ StageProgress begin_stage(World& world, const StageSpec& spec, const ProtocolLaw
 bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws,
                    StageProgress& progress);
 
-// Whether the stage's top wall is past max_height_ratio times its start height.
+// Whether a confine or shear stage's top wall is past max_height_ratio times
+// its start height (false for the other kinds).
 bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& progress);
 // Shear strain of the stage so far: (x_shift - x_shift0) / height.
 double stage_gamma(const World& world, const StageProgress& progress);
