@@ -264,9 +264,15 @@ def section_fig13_18(st, R, L):
             ref = R.d["inertia_number_at_0p02"]
             _verdict(L, ref["min"] <= I[0.02] <= ref["max"],
                      f"I at sigma* = 0.02: paper {ref['value']} (range {ref['min']}-{ref['max']}), here {f(I[0.02])}.")
-        L.append("- at this scale the sample is only about " + f(np.nanmax(hs) if hs else nan) +
-                 " <d> high (paper: 60 <d>): the band saturates much earlier, so the linear growth can only be "
-                 "seen over a short range.")
+        h_sample = np.nanmax(hs) if hs else nan
+        h_paper = float(R.value('band_thickness_max'))
+        if h_sample < 0.8 * h_paper:
+            L.append("- at this scale the sample is only about " + f(h_sample) +
+                     f" <d> high (paper: {R.value('band_thickness_max')} <d>): the band saturates much earlier, so the linear growth can only be "
+                     "seen over a short range.")
+        else:
+            L.append("- the sample is about " + f(h_sample) + f" <d> high (paper: the band fills the sample at "
+                     f"{R.value('band_thickness_max')} <d>).")
 
     _fig(L, "fig17_band_void_ratio", "Fig. 17: void ratio in the band")
     L.append(f"- paper: {R.quote('band_void_ratio_steady_common')}.")
