@@ -147,25 +147,29 @@ def data_fig19(st: Study):
 
 
 CONV_METRICS = ["peak_q_star", "steady_ratio", "void_ratio", "band_thickness_d"]
+CONV_YIELD_METRICS = ["peak_q_star", "peak_p_star", "dilatancy_angle"]
+# (study, metrics) of each convergence study: the steady shears' dt, the yield tests' dt.
+CONV_STUDIES = {"conv": CONV_METRICS, "conv_yield": CONV_YIELD_METRICS}
 
 
-def data_convergence(st: Study):
+def data_convergence(st: Study, study: str = "conv"):
+    metrics = CONV_STUDIES[study]
     rows = []
-    for n in st.names("conv"):
+    for n in st.names(study):
         if st.done(n):
             m = st.meta(n)
-            rows.append([n, m["seed"], m["step_fraction"], m["tol"]] + [st.value(n, "shear", k) for k in CONV_METRICS]
+            rows.append([n, m["seed"], m["step_fraction"], m["tol"]] + [st.value(n, "shear", k) for k in metrics]
                         + [st.wall_s(n)])
-    return ["run", "seed", "step_fraction", "tol"] + CONV_METRICS + ["wall_s"], rows
+    return ["run", "seed", "step_fraction", "tol"] + metrics + ["wall_s"], rows
 
 
-def convergence_table(rows):
+def convergence_table(rows, n_metrics: int = len(CONV_METRICS)):
     """Per (step_fraction, tol): mean, std, count of each metric."""
     settings = sorted({(r[2], r[3]) for r in rows}, key=lambda x: (-x[0], -x[1]))
     table = []
     for sf, tol in settings:
         sel = [r for r in rows if r[2] == sf and r[3] == tol]
-        stats = [mean_std([r[4 + i] for r in sel]) for i in range(len(CONV_METRICS))]
+        stats = [mean_std([r[4 + i] for r in sel]) for i in range(n_metrics)]
         table.append((sf, tol, stats, mean_std([r[-1] for r in sel])[0]))
     return table
 
@@ -427,14 +431,15 @@ def fig19(st, figdir):
     _save(fig, figdir / "fig19_compactness.png")
 
 
-def convergence(st, figdir):
-    h, rows = data_convergence(st)
-    write_csv(figdir / "convergence.csv", h, rows)
-    table = convergence_table(rows)
-    fig, axs = plt.subplots(1, len(CONV_METRICS), figsize=(14, 3.6))
+def _convergence(st, figdir, study, name, what):
+    metrics = CONV_STUDIES[study]
+    h, rows = data_convergence(st, study)
+    write_csv(figdir / f"{name}.csv", h, rows)
+    table = convergence_table(rows, len(metrics))
+    fig, axs = plt.subplots(1, len(metrics), figsize=(3.5 * len(metrics), 3.6))
     labels = [f"sf={sf:g}\ntol={tol:g}" for sf, tol, _, _ in table]
     x = np.arange(len(table))
-    for i, (ax, m) in enumerate(zip(axs, CONV_METRICS)):
+    for i, (ax, m) in enumerate(zip(axs, metrics)):
         for r in rows:
             j = [k for k, t in enumerate(table) if (t[0], t[1]) == (r[2], r[3])][0]
             ax.plot(j + 0.08 * (r[1] - 2), r[4 + i], ".", color="0.6")
@@ -443,11 +448,20 @@ def convergence(st, figdir):
         ax.set_xticks(x)
         ax.set_xticklabels(labels, fontsize=6)
         ax.set_title(m, fontsize=9)
-    fig.suptitle("Convergence: shear at sigma* = 0.02 (400 disks), mean +- std over seeds (grey: each seed)")
-    _save(fig, figdir / "convergence.png")
+    fig.suptitle(f"Convergence ({what}): shear at sigma* = 0.02 (400 disks), mean +- std over seeds "
+                 "(grey: each seed)", fontsize=9)
+    _save(fig, figdir / f"{name}.png")
 
 
-FIGURES = [fig08, fig10, fig11, fig12, fig13_14, fig15, fig16, fig17_18, fig19, convergence]
+def convergence(st, figdir):
+    _convergence(st, figdir, "conv", "convergence", "steady shears' dt")
+
+
+def convergence_yield(st, figdir):
+    _convergence(st, figdir, "conv_yield", "convergence_yield", "yield tests' dt")
+
+
+FIGURES = [fig08, fig10, fig11, fig12, fig13_14, fig15, fig16, fig17_18, fig19, convergence, convergence_yield]
 
 
 def make_all(out) -> Path:

@@ -352,22 +352,33 @@ def _solver_of(st, study: str) -> str:
 
 
 def section_convergence(st, R, L):
-    _fig(L, "convergence", "Convergence study (not in the paper)")
-    C = st.manifest["params"]["conv"]
+    _convergence_section(st, L, "conv", "convergence", "Convergence study: the steady shears' dt (not in the paper)",
+                         "the steady shears")
+    _convergence_section(st, L, "conv_yield", "convergence_yield",
+                         "Convergence study: the yield tests' dt (not in the paper)", "the yield and Fig. 19 tests")
+
+
+def _convergence_section(st, L, study, fig, title, used_by):
+    _fig(L, fig, title)
+    C = st.manifest["params"].get(study)
+    metrics = plots.CONV_STUDIES[study]
+    if C is None:
+        L.append("- not in this study's manifest.")
+        return
     L.append(f"- {C['n']} disks, confine + shear at sigma* = {C['sigma']} to gamma = {C['gamma_max']}; shear "
              f"(step_fraction, tol) in {C['settings']} (dt = step_fraction <d> / v_wall; tol_max = 100 tol, "
-             f"max_iter and extrapolate as the tests), one change at a time from the studies' own setting {C['base']}; seeds {C['seeds']} "
-             "(each its own aggregated + densified sample). "
+             f"max_iter and extrapolate as the tests), one change at a time from the setting of {used_by} "
+             f"{C['base']}; seeds {C['seeds']} (each its own aggregated + densified sample). "
              "The paper states neither dt nor the tolerance.")
-    h, rows = plots.data_convergence(st)
-    table = plots.convergence_table(rows)
+    h, rows = plots.data_convergence(st, study)
+    table = plots.convergence_table(rows, len(metrics))
     if not table:
         L.append("- no convergence run finished.")
         return
     L.append("")
-    L.append("| step_fraction | tol | " + " | ".join(f"{m} (mean +- std)" for m in plots.CONV_METRICS) +
+    L.append("| step_fraction | tol | " + " | ".join(f"{m} (mean +- std)" for m in metrics) +
              " | seeds | mean wall s |")
-    L.append("|---|---|" + "---|" * len(plots.CONV_METRICS) + "---|---|")
+    L.append("|---|---|" + "---|" * len(metrics) + "---|---|")
     for sf, tol, stats, wall in table:
         L.append(f"| {sf:g} | {tol:g} | " + " | ".join(f"{f(m)} +- {f(s, 2)}" for m, s, _ in stats) +
                  f" | {stats[0][2]} | {f(wall)} |")
@@ -387,7 +398,7 @@ def section_convergence(st, R, L):
         if (sf, tol) == (finest[0], finest[1]):
             continue
         parts = []
-        for i, m in enumerate(plots.CONV_METRICS):
+        for i, m in enumerate(metrics):
             diffs = [r[4 + i] - fine_rows[r[1]][4 + i] for r in rows if (r[2], r[3]) == (sf, tol) and r[1] in fine_rows]
             d = mean_std(diffs)[0]
             scatter = finest[2][i][1]
@@ -401,9 +412,8 @@ def section_convergence(st, R, L):
         L.append("**Conclusion:** the settings " + ", ".join(f"(sf {a:g}, tol {b:g}: {m})" for a, b, m in beyond) +
                  " move the results by more than the seed scatter; the others do not.")
     else:
-        L.append("**Conclusion:** halving dt or tightening tol does not move peak q*, steady q*/p*, final e or H by "
-                 "more than the seed-to-seed scatter at this size: the coarser settings are adequate for these "
-                 "measures.")
+        L.append(f"**Conclusion:** halving dt or tightening tol does not move {', '.join(metrics)} by more than "
+                 "the seed-to-seed scatter at this size: the base setting is adequate for these measures.")
 
 
 def section_timings(st, L):
@@ -468,8 +478,10 @@ def write_report(out) -> Path:
          f"gamma {P['yield_gamma_max']}; steady tests: {P['steady_sigma']} to gamma {P['steady_gamma_max']} "
          f"(paper {R.value('shear_gamma_max')}), cohesionless steady at {P['steady_coh_sigma']}; Fig. 19 surfaces: "
          f"{st.manifest['surface']}.",
-         f"- shear time step: step_fraction {P['shear_step_fraction'] or 'default 0.001'} "
-         "(dt = step_fraction <d> / v_wall); see the convergence study for its effect.",
+         f"- shear time step (dt = step_fraction <d> / v_wall): steady shears step_fraction "
+         f"{P['shear_step_fraction'] or 'default 0.001'}; yield and Fig. 19 tests "
+         f"{P.get('yield_step_fraction', P['shear_step_fraction'])} (their peak comes within a few steps); see the "
+         "two convergence studies for their effect.",
          "- the tests start from the sample densified at sigma* = 0.01 (`[sample] from`), as in the paper."]
     missing = [n for n in st.runs if not st.done(n)]
     if missing:

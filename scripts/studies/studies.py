@@ -32,6 +32,19 @@ TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000, "extrapolate": 20
 # friction, in all three law tables; stress_scale stays at its default 3 kPa.
 COHESIONLESS_LAWS = {t: {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0} for t in ("construction", "initial", "residual")}
 
+# The yield tests' (and Fig. 19's) shear time step. Their peak comes within a few steps, while the NLGS
+# lets a bonded network creep by what its tolerance leaves per step: at dt = 0.002 <d> / v_wall the creep
+# takes up the first steps' strain and bonds break before the rigid peak is reached. Measured on the small
+# yield tests (1,024 disks, tol 1e-5), peak q* at step_fraction 0.002 / 0.0005 / 0.00025: sigma* 0:
+# 0.0442 / 0.0499 / 0.0501; sigma* -0.05: 0.0330 / 0.0372 / 0.0374 (tol 1e-6 at 0.002: 0.0481). 0.0005 is
+# within 0.5 % of the next halving; see the conv_yield study.
+YIELD_STEP_FRACTION = 0.0005
+# The yield peak's convergence study: as "conv" (same samples), to gamma 0.01 (the peak and its 0.005 of
+# eps_q of plastic flow), around YIELD_STEP_FRACTION.
+CONV_YIELD = {"n": 400, "sigma": 0.02, "gamma_max": 0.01, "base": [YIELD_STEP_FRACTION, 1e-5],
+              "settings": [[0.001, 1e-5], [YIELD_STEP_FRACTION, 1e-5], [0.00025, 1e-5], [YIELD_STEP_FRACTION, 3e-6]],
+              "seeds": [1, 2, 3]}
+
 SCALES = {
     # Fits in ~30 min on 2 shared cores (measured: see the report).
     "small": {
@@ -52,11 +65,13 @@ SCALES = {
         "steady_gamma_max": 0.5,  # at tol 1e-5 a 1024-disk shear step takes ~3000 sweeps: ~1 h per 0.8 of gamma
         "steady_coh_sigma": [0.1],
         "surface": {0.1: [0.0, 0.3], 1.0: [0.0, 1.0]},
-        "shear_step_fraction": 0.002,  # dt = 0.002 <d> / v_wall (default rule: 0.001)
+        "shear_step_fraction": 0.002,  # steady shears: dt = 0.002 <d> / v_wall (default rule: 0.001)
+        "yield_step_fraction": YIELD_STEP_FRACTION,
         # One setting at a time against the studies' own (base): dt doubled and halved, tol tightened.
         "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
                  "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
                  "seeds": [1, 2, 3]},
+        "conv_yield": CONV_YIELD,
     },
     # The paper's: 10000 disks (hours; resumable).
     "paper": {
@@ -82,9 +97,11 @@ SCALES = {
         # 0.001 <d> / v_wall move peak q* and the void ratio by more than the seed scatter of 3 seeds at 0.002
         # (the scatter of the band thickness and of q*/p* covers them); 0.002 is the middle of the three.
         "shear_step_fraction": 0.002,
+        "yield_step_fraction": YIELD_STEP_FRACTION,
         "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
                  "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
                  "seeds": [1, 2, 3]},
+        "conv_yield": CONV_YIELD,
     },
 }
 
@@ -92,7 +109,7 @@ SCALES = {
 @dataclass
 class Run:
     name: str
-    study: str                  # samples, k0, yield, steady, surface, conv
+    study: str                  # samples, k0, yield, steady, surface, conv, conv_yield (conv_sample: their samples)
     case: dict                  # the case as nested dicts/lists (written as TOML)
     deps: list = field(default_factory=list)   # runs it starts from
     meta: dict = field(default_factory=dict)   # material, sigma_star, densify_sigma, ...
@@ -205,6 +222,7 @@ def build_runs(scale: str) -> list[Run]:
     P = SCALES[scale]
     n = P["n"]
     sf = P["shear_step_fraction"]
+    sf_yield = P["yield_step_fraction"]
     runs: list[Run] = []
 
     # (a) samples: an aggregation per material, then densifications from it.
@@ -239,7 +257,7 @@ def build_runs(scale: str) -> list[Run]:
     # (c) yield tests: confine + short shear.
     for s in P["yield_sigma"]:
         name = f"yield_s{fmt_sigma(s)}"
-        runs.append(Run(name, "yield", _yield_case(ref["cem"], s, P, sf, n), [ref["cem"]],
+        runs.append(Run(name, "yield", _yield_case(ref["cem"], s, P, sf_yield, n), [ref["cem"]],
                         {"material": "cem", "sigma_star": s, "densify_sigma": 0.01}))
 
     # (d) steady state: confine + long shear; the cohesionless reference too.
@@ -256,10 +274,11 @@ def build_runs(scale: str) -> list[Run]:
         src = f"dens_cem_s{fmt_sigma(dens)}"
         for s in sigmas:
             name = f"surf_d{fmt_sigma(dens)}_s{fmt_sigma(s)}"
-            runs.append(Run(name, "surface", _yield_case(src, s, P, sf, n), [src],
+            runs.append(Run(name, "surface", _yield_case(src, s, P, sf_yield, n), [src],
                             {"material": "cem", "sigma_star": s, "densify_sigma": dens}))
 
-    # (f) convergence: 400 disks, shear at sigma* = 0.02, dt and tol varied, seeds.
+    # (f) convergence: 400 disks, shear at sigma* = 0.02, dt and tol varied, seeds; "conv" for the steady
+    # shears' dt, "conv_yield" for the yield tests' (shorter), on the same samples.
     C = P["conv"]
     for seed in C["seeds"]:
         src = f"conv_sample_seed{seed}"
@@ -268,16 +287,20 @@ def build_runs(scale: str) -> list[Run]:
                           {"kind": "densify", "sigma_star": 0.01, **P["densify"]}],
                 "output": {"checkpoint_every": 5000}}
         runs.append(Run(src, "conv_sample", case, [], {"material": "cem", "seed": seed}))
-        for f, tol in C["settings"]:
-            name = f"conv_seed{seed}_sf{f:g}_tol{tol:g}"
-            solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"],
-                      "extrapolate": TEST_SOLVER["extrapolate"]}
-            stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
-            # Its peak q* comes within a few steps, as in the yield tests.
-            case = _from_case(src, "cem", stages, solver, rows_every_step=True)
-            runs.append(Run(name, "conv", case, [src],
-                            {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
-                             "sigma_star": C["sigma"]}))
+    for study, prefix in (("conv", "conv"), ("conv_yield", "convy")):
+        C = P[study]
+        for seed in C["seeds"]:
+            src = f"conv_sample_seed{seed}"
+            for f, tol in C["settings"]:
+                name = f"{prefix}_seed{seed}_sf{f:g}_tol{tol:g}"
+                solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"],
+                          "extrapolate": TEST_SOLVER["extrapolate"]}
+                stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
+                # Its peak q* comes within a few steps, as in the yield tests.
+                case = _from_case(src, "cem", stages, solver, rows_every_step=True)
+                runs.append(Run(name, study, case, [src],
+                                {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
+                                 "sigma_star": C["sigma"]}))
     return sorted(runs, key=_priority)
 
 
@@ -287,13 +310,13 @@ def _priority(r: Run) -> int:
     shears last."""
     if r.study == "samples":
         return 0 if (r.meta.get("kind") == "aggregate" or r.meta.get("sigma_star") == 0.01) else 4
-    return {"k0": 1, "yield": 2, "surface": 5, "conv_sample": 6, "conv": 7, "steady": 8}.get(r.study, 9)
+    return {"k0": 1, "yield": 2, "surface": 5, "conv_sample": 6, "conv": 7, "conv_yield": 7, "steady": 8}.get(r.study, 9)
 
 
 STUDY_OF_ONLY = {
     # --only NAME selects these studies (and what they start from).
     "samples": {"samples"}, "k0": {"k0"}, "yield": {"yield"}, "steady": {"steady"},
-    "surface": {"surface"}, "conv": {"conv", "conv_sample"},
+    "surface": {"surface"}, "conv": {"conv", "conv_yield", "conv_sample"},
 }
 
 

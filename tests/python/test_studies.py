@@ -158,7 +158,7 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     figdir = plots.make_all(tmp_path)
     for name in ("fig08_void_ratio", "fig10_k0", "fig11_yield_tests", "fig12_yield_surface", "fig13_steady_state",
                  "fig14_stress_paths", "fig15_profiles", "fig16_band_thickness", "fig17_band_void_ratio",
-                 "fig18_kappa", "fig19_compactness", "convergence"):
+                 "fig18_kappa", "fig19_compactness", "convergence", "convergence_yield"):
         assert (figdir / f"{name}.png").stat().st_size > 1000, name
         assert (figdir / f"{name}.csv").read_text().count("\n") >= 2, name
     text = report.write_report(tmp_path).read_text()
@@ -168,7 +168,10 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     # Fields as read: the band thickness of the fake steady run at sigma* 0.02.
     st = Study(tmp_path)
     assert st.value("steady_cem_s0.02", "shear", "band_thickness_d") == pytest.approx(8.6)
-    h, rows = plots.data_convergence(st)
-    table = plots.convergence_table(rows)
-    settings = studies.SCALES["small"]["conv"]["settings"]
-    assert len(table) == len(settings) and all(t[2][0][2] == len(studies.SCALES["small"]["conv"]["seeds"]) for t in table)
+    for study, metrics in plots.CONV_STUDIES.items():
+        h, rows = plots.data_convergence(st, study)
+        table = plots.convergence_table(rows, len(metrics))
+        C = studies.SCALES["small"][study]
+        assert len(table) == len(C["settings"]) and all(t[2][0][2] == len(C["seeds"]) for t in table), study
+        assert h[4:4 + len(metrics)] == metrics
+    assert "the yield tests' dt" in text
