@@ -1,6 +1,7 @@
 #include "progress.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -21,22 +22,33 @@ void Progress::update(const std::string& stage_label, const ProgressPoint& at) {
     ref_step_ = at.stage_step;
     ref_gamma_ = at.gamma.value_or(0.0);
     ref_sim_time_ = at.time_s;
+    sum_wall_ = sum_gamma_ = sum_steps_ = sum_sim_ = 0.0;
   }
   const double since_last = std::chrono::duration<double>(now - last_).count();
   if (since_last < interval_s_) return;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  // Time left at the rate of the last interval: the cost of a step changes
-  // as contacts form, so the rate since the start would mislead.
+  // Time left at the stage's recent rate: wall time and progress summed over
+  // the intervals since the stage's first step seen, each weighted by
+  // exp(-age / kRateWindow_s). The cost of a step changes as contacts form, so
+  // the rate since the start would mislead; the last interval alone misleads
+  // more: a paper-scale shear alternates minutes of steps at the sweep cap
+  // with stretches 10 times faster (measured: 0.4 s per step over the last
+  // 2 s, 4.2 s per step over the last 48 min).
   const double span = std::chrono::duration<double>(now - ref_time_).count();
+  const double keep = std::exp(-span / kRateWindow_s);
+  sum_wall_ = sum_wall_ * keep + span;
+  sum_gamma_ = sum_gamma_ * keep + (at.gamma.value_or(0.0) - ref_gamma_);
+  sum_steps_ = sum_steps_ * keep + static_cast<double>(at.stage_step - ref_step_);
+  sum_sim_ = sum_sim_ * keep + (at.time_s - ref_sim_time_);
   std::string left = "time left unknown";
-  if (at.gamma && span > 0.0) {
-    const double rate = (*at.gamma - ref_gamma_) / span;  // gamma per second of wall clock
+  if (at.gamma && sum_wall_ > 0.0) {
+    const double rate = sum_gamma_ / sum_wall_;  // gamma per second of wall clock
     if (rate > 0.0) left = fmt::format("~{:.0f} s left in this stage", (at.gamma_max - *at.gamma) / rate);
-  } else if (at.stage_steps && at.stage_step > ref_step_ && span > 0.0) {
-    left = fmt::format("~{:.0f} s left in this stage", span / static_cast<double>(at.stage_step - ref_step_) *
-                                                            static_cast<double>(*at.stage_steps - at.stage_step));
-  } else if (at.time_limit_s && span > 0.0 && at.time_s > ref_sim_time_) {
-    const double rate = (at.time_s - ref_sim_time_) / span;  // simulated s per s of wall clock
+  } else if (at.stage_steps && sum_steps_ > 0.0 && sum_wall_ > 0.0) {
+    left = fmt::format("~{:.0f} s left in this stage",
+                       sum_wall_ / sum_steps_ * static_cast<double>(*at.stage_steps - at.stage_step));
+  } else if (at.time_limit_s && sum_wall_ > 0.0 && sum_sim_ > 0.0) {
+    const double rate = sum_sim_ / sum_wall_;  // simulated s per s of wall clock
     left = fmt::format("at most ~{:.0f} s left in this stage (max_time; less at its criterion)",
                        std::max(0.0, *at.time_limit_s - at.time_s) / rate);
   }

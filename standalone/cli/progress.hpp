@@ -1,11 +1,11 @@
 // A progress line on stderr for long runs, at most every `interval_s` of wall
 // clock: stage (number and kind), step of the stage, gamma (shear stages),
 // simulated time, NLGS sweeps of the last step, wall-clock time elapsed and
-// left. Time left: for a shear stage from the rate of gamma over the last
-// interval (to gamma_max), for a "steps" stage from the rate of steps over
-// the last interval; for the other stages (their end is a criterion) an upper
-// bound where they have a max_time (at the rate of simulated time over the
-// last interval), else unknown.
+// left. Time left: for a shear stage from the rate of gamma (to gamma_max),
+// for a "steps" stage from the rate of steps; for the other stages (their end
+// is a criterion) an upper bound where they have a max_time (at the rate of
+// simulated time), else unknown. Rates are over the stage's recent intervals,
+// weighted by exp(-age / kRateWindow_s).
 // Wall-clock figures go to this line only, never into the result files.
 #pragma once
 
@@ -27,6 +27,9 @@ struct ProgressPoint {
   std::optional<double> time_limit_s;       // simulated time at which max_time stops the stage, s
   int iterations = 0;                       // NLGS sweeps of the last step
 };
+
+// The window of the rates, s of wall clock.
+constexpr double kRateWindow_s = 1800.0;
 
 class Progress {
  public:
@@ -50,6 +53,8 @@ class Progress {
   std::int64_t ref_step_ = 0;
   double ref_gamma_ = 0.0;
   double ref_sim_time_ = 0.0;
+  // Since then: wall time and progress, summed over the lines with decaying weights.
+  double sum_wall_ = 0.0, sum_gamma_ = 0.0, sum_steps_ = 0.0, sum_sim_ = 0.0;
 };
 
 }  // namespace cemcd::cli

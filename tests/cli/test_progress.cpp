@@ -71,3 +71,28 @@ TEST(Progress, ShearStageFromTheRateOfGamma) {
   EXPECT_GE(seconds_left(line), 150.0) << line;
   EXPECT_LT(seconds_left(line), 1e5) << line;
 }
+
+TEST(Progress, TimeLeftCountsTheSlowIntervalsToo) {
+  // A slow interval (>= 200 ms for 1e-4 of gamma), then a fast one (>= 20 ms for
+  // 1e-2): the time left is at the rate of both, (t1 + t2) / (1e-4 + 1e-2),
+  // not at the last interval's alone (which would give about 20 times less).
+  std::ostringstream out;
+  Progress p(out, 0.0);
+  ProgressPoint a;
+  a.gamma = 0.1;
+  a.gamma_max = 1.1;
+  p.update("stage 1/1 shear", a);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  a.stage_step = 1;
+  a.gamma = 0.1001;
+  p.update("stage 1/1 shear", a);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  out.str("");
+  a.stage_step = 2;
+  a.gamma = 0.1101;
+  p.update("stage 1/1 shear", a);
+  const std::string line = out.str();
+  const double rest = 1.1 - 0.1101;
+  EXPECT_GE(seconds_left(line), 0.99 * rest * 0.22 / 0.0101) << line;
+  EXPECT_LT(seconds_left(line), 1e5) << line;
+}
