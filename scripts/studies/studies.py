@@ -85,7 +85,10 @@ SCALES = {
         "k0_sigma": [-0.12, -0.08, -0.04, 0.0, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.4],
         "k0_coh_sigma": [0.02, 0.05, 0.1, 0.2, 0.3, 0.4],
         "yield_sigma": [-0.1, 0.0, 0.02, 0.05, 0.1, 0.2],
-        "yield_gamma_max": 0.05,  # the peak comes within gamma 0.02 at the small scale; ~1,000 s per test here
+        # The peak comes within the first eps_q 1e-3 (rows every step); its 0.005 of plastic flow and Fig. 11
+        # (drawn to eps_q 0.01) end well before gamma 0.02. At step_fraction 0.0005, yield_s0 takes ~20 s of CPU
+        # per 0.001 of gamma here (0.05 was ~800 s per test at sigma* 0).
+        "yield_gamma_max": 0.02,
         "steady_sigma": [0.02, 0.08, 0.15, 0.3],
         "steady_gamma_max": 2.5,
         "steady_coh_sigma": [0.02, 0.1, 0.3],
