@@ -30,10 +30,10 @@ void Progress::update(const std::string& stage_label, const ProgressPoint& at) {
   // Time left at the stage's recent rate: wall time and progress summed over
   // the intervals since the stage's first step seen, each weighted by
   // exp(-age / kRateWindow_s). The cost of a step changes as contacts form, so
-  // the rate since the start would mislead; the last interval alone misleads
-  // more: a paper-scale shear alternates minutes of steps at the sweep cap
-  // with stretches 10 times faster (measured: 0.4 s per step over the last
-  // 2 s, 4.2 s per step over the last 48 min).
+  // the rate since the start would mislead; the last interval alone jumps:
+  // 60 successive lines of the paper-scale cohesionless shear at sigma* 0.02
+  // gave from 96,733 s to 1.1e8 s (a 2-s interval in which gamma hardly
+  // moved), quartiles 136,296 / 178,375 / 243,599 s.
   const double span = std::chrono::duration<double>(now - ref_time_).count();
   const double keep = std::exp(-span / kRateWindow_s);
   sum_wall_ = sum_wall_ * keep + span;
