@@ -121,6 +121,46 @@ def data_fig15(st: Study):
     return ["run", "sigma_star", "gamma", "y_over_ywall", "x_over_xwall", "void_ratio", "kappa"], rows
 
 
+def band_10_90(y, u) -> float:
+    """cemcd's band rule (src/analysis.cpp, find_band) on a profile u(y) pinned to 0 at y = 0 and 1 at y = 1:
+    the height over which u goes from 0.1 to 0.9, divided by 0.8 (in units of y)."""
+    y = np.concatenate([[0.0], y, [1.0]])
+    u = np.concatenate([[0.0], u, [1.0]])
+
+    def first(level):
+        k = int(np.argmax(u >= level))
+        du = u[k] - u[k - 1]
+        frac = (level - u[k - 1]) / du if du > 0 else 1.0
+        return y[k - 1] + min(max(frac, 0.0), 1.0) * (y[k] - y[k - 1])
+
+    y10 = first(0.1)
+    return (max(first(0.9), y10) - y10) / 0.8
+
+
+def incremental_band(st: Study, name: str) -> tuple[float, float, int]:
+    """Band thickness (<d>) of the displacement increments between successive profiles of the steady part
+    (gamma >= the summary's steady_gamma_from), by cemcd's 10-90 % rule: the band where the sample shears
+    now, where the final profile (cemcd's band_thickness_d) also counts the places a band has been.
+    Mean, std and number of increments."""
+    prof = st.profiles(name)
+    g_from = st.value(name, "shear", "steady_gamma_from")
+    d = st.value(name, "shear", "band_thickness") / st.value(name, "shear", "band_thickness_d")
+    out = []
+    gs = sorted(prof)
+    for a, b in zip(gs, gs[1:]):
+        if not (a >= g_from - 1e-9) or not (d > 0):
+            continue
+        pa, pb = prof[a], prof[b]
+        if len(pa["layer"]) != len(pb["layer"]):
+            continue
+        keep = (pa["n_disks"] > 0) & (pb["n_disks"] > 0)
+        inc = (pb["x_over_xwall"] * b - pa["x_over_xwall"] * a) / (b - a)  # x_wall ~ gamma y_wall
+        height = np.nanmax(pb["y_hi"]) - np.nanmin(pb["y_lo"])
+        out.append(band_10_90(pb["y_over_ywall"][keep], inc[keep]) * height / d)
+    m, sd, n = mean_std(out)
+    return m, sd, n
+
+
 def data_fig16(st: Study):
     rows = []
     for n in st.names("steady"):
@@ -129,10 +169,11 @@ def data_fig16(st: Study):
                          st.value(n, "shear", "inertia_number"), st.value(n, "shear", "band_void_ratio"),
                          st.value(n, "shear", "steady_ratio"), st.value(n, "shear", "steady_p_star"),
                          st.value(n, "shear", "steady_q_star"), st.value(n, "shear", "peak_q_star"),
-                         st.value(n, "shear", "void_ratio"), st.value(n, "confine", "void_ratio")])
+                         st.value(n, "shear", "void_ratio"), st.value(n, "confine", "void_ratio"),
+                         *incremental_band(st, n)[:2]])
     return ["run", "material", "sigma_star", "band_thickness_d", "inertia_number", "band_void_ratio",
             "steady_ratio", "steady_p_star", "steady_q_star", "peak_q_star", "void_ratio_end",
-            "void_ratio_confined"], rows
+            "void_ratio_confined", "band_thickness_incremental_d", "band_thickness_incremental_std_d"], rows
 
 
 def data_fig19(st: Study):
@@ -360,7 +401,11 @@ def fig16(st, figdir, ref=None):
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))
     cem = sorted([r for r in rows if r[1] == "cem"], key=lambda r: r[2])
     coh = [r for r in rows if r[1] == "coh"]
-    axs[0].plot([r[2] for r in cem], [r[3] for r in cem], "o-", label="cemented")
+    axs[0].plot([r[2] for r in cem], [r[3] for r in cem], "o-", label="cemented (final profile)")
+    inc = [r for r in cem if r[12] == r[12]]  # errorbar() fails on all-nan data
+    if inc:
+        axs[0].errorbar([r[2] for r in inc], [r[12] for r in inc], yerr=[r[13] for r in inc], fmt="x--", capsize=3,
+                        label="cemented (displacement increments, steady part)")
     if coh:
         axs[0].plot([r[2] for r in coh], [r[3] for r in coh], "ks", label="cohesionless")
     s = np.linspace(0, 0.3, 50)

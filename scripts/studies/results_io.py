@@ -91,19 +91,26 @@ class Study:
         return cols
 
     # --- profile.csv ---
-    def last_profile(self, name: str) -> dict:
-        """The layers of the last profile of profile.csv (largest gamma)."""
+    def profiles(self, name: str) -> dict:
+        """Every profile of profile.csv: {gamma: {column: array over the layers}}, by increasing gamma."""
         p = self.out / "runs" / name / "profile.csv"
         if not p.exists():
             return {}
         with open(p, newline="") as f:
             rows = list(csv.DictReader(f))
-        if not rows:
+        out = {}
+        for g in sorted({float(r["gamma"]) for r in rows}):
+            sel = [r for r in rows if float(r["gamma"]) == g]
+            out[g] = {k: np.array([float(r[k]) if r[k] != "" else math.nan for r in sel]) for k in sel[0].keys()}
+        return out
+
+    def last_profile(self, name: str) -> dict:
+        """The layers of the last profile of profile.csv (largest gamma)."""
+        prof = self.profiles(name)
+        if not prof:
             return {}
-        last = max(float(r["gamma"]) for r in rows)
-        rows = [r for r in rows if float(r["gamma"]) == last]
-        return {k: np.array([float(r[k]) if r[k] != "" else math.nan for r in rows]) for k in rows[0].keys()} | {
-            "gamma_end": last}
+        last = max(prof)
+        return prof[last] | {"gamma_end": last}
 
     def wall_s(self, name: str) -> float:
         t = self.timings.get(name)

@@ -10,6 +10,7 @@ import sys
 import tomllib
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -175,3 +176,33 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
         assert len(table) == len(C["settings"]) and all(t[2][0][2] == len(C["seeds"]) for t in table), study
         assert h[4:4 + len(metrics)] == metrics
     assert "the yield tests' dt" in text
+
+
+def test_band_rule_and_incremental_band(tmp_path):
+    # cemcd's 10-90 % rule on a linear ramp over [0.4, 0.6]: exactly its width.
+    y = np.linspace(0.005, 0.995, 100)
+    assert plots.band_10_90(y, np.clip((y - 0.4) / 0.2, 0, 1)) == pytest.approx(0.2, abs=0.011)
+    # A run whose first band (gamma 0 -> 1) sheared [0.2, 0.4] and whose second (1 -> 2) shears [0.6, 0.7]:
+    # the final profile spreads over both, the increment 1 -> 2 is the second band only.
+    run = tmp_path / "runs" / "steady_cem_s0.02"
+    run.mkdir(parents=True)
+    d = 0.01
+    v = lambda x: {"value": x, "unit": "-"}  # noqa: E731
+    (run / "summary.json").write_text(json.dumps({"stages": [{"kind": "shear", "steady_gamma_from": v(1.0),
+                                                              "band_thickness": v(0.5), "band_thickness_d": v(50.0)}]}))
+    (tmp_path / "study.json").write_text(json.dumps({"scale": "small", "params": {}, "surface": {},
+                                                     "runs": [{"name": "steady_cem_s0.02", "study": "steady", "meta": {}}]}))
+    lines = ["stage,gamma,layer,y_lo,y_hi,y_over_ywall,x_over_xwall,void_ratio,kappa,n_disks,n_contacts,n_bonded"]
+    height = 100 * d
+    for g in (1.0, 2.0):
+        for k, yy in enumerate(y):
+            x1 = np.clip((yy - 0.2) / 0.2, 0, 1) * 1.0            # displacement of band 1 (per unit gamma: 1)
+            x2 = np.clip((yy - 0.6) / 0.1, 0, 1) * (g - 1.0)      # band 2 from gamma 1
+            u = (x1 + x2) / g  # <x> / x_wall, x_wall = gamma y_wall (y_wall 1)
+            lines.append(f"1,{g},{k},{k * height / 100},{(k + 1) * height / 100},{yy},{u},0.3,0.1,10,10,1")
+    (run / "profile.csv").write_text("\n".join(lines) + "\n")
+    st = Study(tmp_path)
+    m, sd, n = plots.incremental_band(st, "steady_cem_s0.02")
+    assert n == 1 and m == pytest.approx(0.1 * height / d, abs=1.5)   # 10 <d>: the second band
+    final = plots.band_10_90(y, st.last_profile("steady_cem_s0.02")["x_over_xwall"]) * height / d
+    assert final > 3 * m                                                 # the final profile spans both bands
