@@ -37,7 +37,8 @@ COHESIONLESS_LAWS = {t: {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0} for t in ("const
 # takes up the first steps' strain and bonds break before the rigid peak is reached. Measured on the small
 # yield tests (1,024 disks, tol 1e-5), peak q* at step_fraction 0.002 / 0.0005 / 0.00025: sigma* 0:
 # 0.0442 / 0.0499 / 0.0501; sigma* -0.05: 0.0330 / 0.0372 / 0.0374 (tol 1e-6 at 0.002: 0.0481). 0.0005 is
-# within 0.5 % of the next halving; see the conv_yield study.
+# within 0.5 % of the next halving; see the conv_yield study. Paper scale, sigma* 0: 0.0487 / 0.0613 / 0.0632
+# (within 3 %; its first 4 steps stop at the sweep cap at either dt).
 YIELD_STEP_FRACTION = 0.0005
 # The yield peak's convergence study: as "conv" (same samples), to gamma 0.01 (the peak and its 0.005 of
 # eps_q of plastic flow), around YIELD_STEP_FRACTION.
