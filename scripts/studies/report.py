@@ -507,6 +507,10 @@ def write_report(out) -> Path:
                   "Continue the study with the same command (`bash scripts/"
                   + ("run_paper_scale.sh" if st.manifest.get("scale") == "paper" else "run_main.sh")
                   + "`): finished runs are skipped, interrupted ones continue from their checkpoint."]
+        stale = [n for n in st.runs if st.stale(n) and (st.out / "runs" / n / "summary.json").exists()]
+        if stale:
+            L.append(f"Not counted and not shown: {len(stale)} runs whose results are of an earlier case (their case "
+                     f"changed since; the same command re-runs them): {', '.join(stale)}.")
     for sec in (section_fig08, section_fig10, section_fig11_12, section_fig13_18, section_fig19, section_convergence):
         try:
             sec(st, R, L)

@@ -4,11 +4,23 @@ report.py; stdlib + numpy."""
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import math
 from pathlib import Path
 
 import numpy as np
+
+
+def fingerprint(out: Path, deps: dict[str, list[str]], name: str, cache: dict[str, str]) -> str:
+    """sha256 of a run's case text (OUT/cases/NAME.toml) and of its sources' fingerprints: what its results
+    depend on (run_studies.py stamps it into runs/NAME/study.fingerprint when the run finishes)."""
+    if name not in cache:
+        h = hashlib.sha256((Path(out) / "cases" / f"{name}.toml").read_bytes())
+        for d in deps.get(name, []):
+            h.update(fingerprint(out, deps, d, cache).encode())
+        cache[name] = h.hexdigest()
+    return cache[name]
 
 
 class Study:
@@ -18,6 +30,7 @@ class Study:
         self.runs = {r["name"]: r for r in self.manifest["runs"]}
         self._summaries: dict = {}
         self._series: dict = {}
+        self._fp: dict[str, str] = {}
         timings = self.out / "timings.json"
         self.timings = json.loads(timings.read_text()) if timings.exists() else {}
 
@@ -31,8 +44,18 @@ class Study:
     def meta(self, name: str) -> dict:
         return self.runs[name]["meta"]
 
+    def stale(self, name: str) -> bool:
+        """Results of another case or sample: the fingerprint stamped when the run finished differs from its
+        case's now (a case changed and the run not yet re-run). A clone has no stamps: its summaries are taken
+        as they are (the committed ones are those of the committed cases)."""
+        stamp = self.out / "runs" / name / "study.fingerprint"
+        if not stamp.exists() or not (self.out / "cases" / f"{name}.toml").exists():
+            return False
+        deps = {r["name"]: r.get("deps", []) for r in self.manifest["runs"]}
+        return stamp.read_text().strip() != fingerprint(self.out, deps, name, self._fp)
+
     def done(self, name: str) -> bool:
-        return (self.out / "runs" / name / "summary.json").exists()
+        return (self.out / "runs" / name / "summary.json").exists() and not self.stale(name)
 
     # --- summary.json ---
     def summary(self, name: str):

@@ -20,7 +20,6 @@ time it was measured with).
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import os
 import signal
@@ -33,6 +32,7 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 sys.path.insert(0, str(HERE))
 
+import results_io  # noqa: E402
 import studies  # noqa: E402
 
 
@@ -53,12 +53,7 @@ class Runner:
 
     def fingerprint(self, name: str) -> str:
         """sha256 of the run's case text and of its sources' fingerprints: what its results depend on."""
-        if name not in self._fp:
-            h = hashlib.sha256((self.out / "cases" / f"{name}.toml").read_bytes())
-            for d in self.deps.get(name, []):
-                h.update(self.fingerprint(d).encode())
-            self._fp[name] = h.hexdigest()
-        return self._fp[name]
+        return results_io.fingerprint(self.out, self.deps, name, self._fp)
 
     def complete(self, name: str) -> bool:
         """The run's results are all there (a fresh clone has only the committed summaries)."""

@@ -206,3 +206,21 @@ def test_band_rule_and_incremental_band(tmp_path):
     assert n == 1 and m == pytest.approx(0.1 * height / d, abs=1.5)   # 10 <d>: the second band
     final = plots.band_10_90(y, st.last_profile("steady_cem_s0.02")["x_over_xwall"]) * height / d
     assert final > 3 * m                                                 # the final profile spans both bands
+
+
+def test_a_run_of_an_earlier_case_is_not_done(tmp_path):
+    # Stamped with its case's fingerprint when it finished: done. Its case changed since: stale, not done
+    # (the report leaves it out until the runner re-runs it). A clone has no stamp: taken as it is.
+    import results_io
+    (tmp_path / "cases").mkdir()
+    (tmp_path / "runs" / "a").mkdir(parents=True)
+    (tmp_path / "study.json").write_text(json.dumps({"scale": "small", "params": {}, "surface": {},
+                                                     "runs": [{"name": "a", "study": "k0", "deps": [], "meta": {}}]}))
+    case = tmp_path / "cases" / "a.toml"
+    case.write_text("[sample]\nn = 4\n")
+    (tmp_path / "runs" / "a" / "summary.json").write_text("{}")
+    assert Study(tmp_path).done("a")
+    (tmp_path / "runs" / "a" / "study.fingerprint").write_text(results_io.fingerprint(tmp_path, {}, "a", {}) + "\n")
+    assert Study(tmp_path).done("a") and not Study(tmp_path).stale("a")
+    case.write_text("[sample]\nn = 5\n")
+    assert Study(tmp_path).stale("a") and not Study(tmp_path).done("a")
