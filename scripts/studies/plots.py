@@ -204,9 +204,11 @@ def data_convergence(st: Study, study: str = "conv"):
     return ["run", "seed", "step_fraction", "tol"] + metrics + ["wall_s"], rows
 
 
-def convergence_table(rows, n_metrics: int = len(CONV_METRICS)):
-    """Per (step_fraction, tol): mean, std, count of each metric."""
+def convergence_table(rows):
+    """Per (step_fraction, tol): mean, std, count of each metric (the rows of data_convergence: run, seed,
+    step_fraction, tol, the metrics, wall_s)."""
     settings = sorted({(r[2], r[3]) for r in rows}, key=lambda x: (-x[0], -x[1]))
+    n_metrics = len(rows[0]) - 5 if rows else 0
     table = []
     for sf, tol in settings:
         sel = [r for r in rows if r[2] == sf and r[3] == tol]
@@ -480,7 +482,7 @@ def _convergence(st, figdir, study, name, what):
     metrics = CONV_STUDIES[study]
     h, rows = data_convergence(st, study)
     write_csv(figdir / f"{name}.csv", h, rows)
-    table = convergence_table(rows, len(metrics))
+    table = convergence_table(rows)
     fig, axs = plt.subplots(1, len(metrics), figsize=(3.5 * len(metrics), 3.6))
     labels = [f"sf={sf:g}\ntol={tol:g}" for sf, tol, _, _ in table]
     x = np.arange(len(table))

@@ -254,12 +254,13 @@ def section_fig13_18(st, R, L):
         L.append("- here: " + ", ".join(f"H = {f(H[s])} <d> (sample {f(t)} <d>), I = {f(I[s])} at sigma* = {s:g}"
                                         for s, t in zip(H, hs)) + ".")
         Hi = {r[2]: (r[12], r[13]) for r in cem}
+        I_inc = {s: I[s] * H[s] / Hi[s][0] for s in sorted(Hi) if Hi[s][0] > 0}  # I ~ 1 / H at the same wall speed
         L.append("- the band where the sample shears now, from the displacement increments between successive "
                  "profiles of the steady part (the same 10-90 % rule; the final profile also counts where a band "
                  "has been): " + ", ".join(f"H = {f(Hi[s][0])} +- {f(Hi[s][1], 2)} <d> at sigma* = {s:g}"
                                            for s in sorted(Hi)) +
                  "; I from it (I ~ 1 / H at the same wall speed): " +
-                 ", ".join(f"{f(I[s] * H[s] / Hi[s][0])} at {s:g}" for s in sorted(Hi) if Hi[s][0] > 0) + ".")
+                 ", ".join(f"{f(i)} at {s:g}" for s, i in I_inc.items()) + ".")
         s0 = min(H)
         _verdict(L, abs(H[s0] - R.value("band_thickness_min")) <= 5,
                  f"paper: band ~{R.value('band_thickness_min')} <d> at sigma* -> 0; here: {f(H[s0])} <d> at "
@@ -276,11 +277,11 @@ def section_fig13_18(st, R, L):
             _verdict(L, abs(Hi[si][0] - R.value("band_thickness_min")) <= 5 if Hi[si][0] == Hi[si][0] else None,
                      f"from the increments: band ~{R.value('band_thickness_min')} <d> at sigma* -> 0 (paper); here "
                      f"{f(Hi[si][0])} <d> at sigma* = {si:g} (within 5 <d>?).")
-            if 0.02 in Hi and Hi[0.02][0] > 0 and 0.02 in I:
-                i_inc = I[0.02] * H[0.02] / Hi[0.02][0]
-                _verdict(L, ref["min"] <= i_inc <= ref["max"],
+            if 0.02 in I_inc:
+                ref = R.d["inertia_number_at_0p02"]
+                _verdict(L, ref["min"] <= I_inc[0.02] <= ref["max"],
                          f"from the increments: I at sigma* = 0.02: paper {ref['value']} (range {ref['min']}-"
-                         f"{ref['max']}), here {f(i_inc)}.")
+                         f"{ref['max']}), here {f(I_inc[0.02])}.")
         h_sample = np.nanmax(hs) if hs else nan
         h_paper = float(R.value('band_thickness_max'))
         if h_sample < 0.8 * h_paper:
@@ -388,7 +389,7 @@ def _convergence_section(st, L, study, fig, title, used_by):
              f"{C['base']}; seeds {C['seeds']} (each its own aggregated + densified sample). "
              "The paper states neither dt nor the tolerance.")
     h, rows = plots.data_convergence(st, study)
-    table = plots.convergence_table(rows, len(metrics))
+    table = plots.convergence_table(rows)
     if not table:
         L.append("- no convergence run finished.")
         return

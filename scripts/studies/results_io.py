@@ -30,7 +30,9 @@ class Study:
         self.runs = {r["name"]: r for r in self.manifest["runs"]}
         self._summaries: dict = {}
         self._series: dict = {}
+        self._profiles: dict = {}
         self._fp: dict[str, str] = {}
+        self._deps = {r["name"]: r.get("deps", []) for r in self.manifest["runs"]}
         timings = self.out / "timings.json"
         self.timings = json.loads(timings.read_text()) if timings.exists() else {}
 
@@ -51,8 +53,7 @@ class Study:
         stamp = self.out / "runs" / name / "study.fingerprint"
         if not stamp.exists() or not (self.out / "cases" / f"{name}.toml").exists():
             return False
-        deps = {r["name"]: r.get("deps", []) for r in self.manifest["runs"]}
-        return stamp.read_text().strip() != fingerprint(self.out, deps, name, self._fp)
+        return stamp.read_text().strip() != fingerprint(self.out, self._deps, name, self._fp)
 
     def done(self, name: str) -> bool:
         return (self.out / "runs" / name / "summary.json").exists() and not self.stale(name)
@@ -116,15 +117,17 @@ class Study:
     # --- profile.csv ---
     def profiles(self, name: str) -> dict:
         """Every profile of profile.csv: {gamma: {column: array over the layers}}, by increasing gamma."""
+        if name in self._profiles:
+            return self._profiles[name]
         p = self.out / "runs" / name / "profile.csv"
-        if not p.exists():
-            return {}
-        with open(p, newline="") as f:
-            rows = list(csv.DictReader(f))
         out = {}
-        for g in sorted({float(r["gamma"]) for r in rows}):
-            sel = [r for r in rows if float(r["gamma"]) == g]
-            out[g] = {k: np.array([float(r[k]) if r[k] != "" else math.nan for r in sel]) for k in sel[0].keys()}
+        if p.exists():
+            with open(p, newline="") as f:
+                rows = list(csv.DictReader(f))
+            for g in sorted({float(r["gamma"]) for r in rows}):
+                sel = [r for r in rows if float(r["gamma"]) == g]
+                out[g] = {k: np.array([float(r[k]) if r[k] != "" else math.nan for r in sel]) for k in sel[0].keys()}
+        self._profiles[name] = out
         return out
 
     def last_profile(self, name: str) -> dict:

@@ -171,7 +171,7 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     assert st.value("steady_cem_s0.02", "shear", "band_thickness_d") == pytest.approx(8.6)
     for study, metrics in plots.CONV_STUDIES.items():
         h, rows = plots.data_convergence(st, study)
-        table = plots.convergence_table(rows, len(metrics))
+        table = plots.convergence_table(rows)
         C = studies.SCALES["small"][study]
         assert len(table) == len(C["settings"]) and all(t[2][0][2] == len(C["seeds"]) for t in table), study
         assert h[4:4 + len(metrics)] == metrics
