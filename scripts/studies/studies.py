@@ -66,7 +66,9 @@ SCALES = {
         "steady_gamma_max": 0.5,  # at tol 1e-5 a 1024-disk shear step takes ~3000 sweeps: ~1 h per 0.8 of gamma
         "steady_coh_sigma": [0.1],
         "surface": {0.1: [0.0, 0.3], 1.0: [0.0, 1.0]},
-        "shear_step_fraction": 0.002,  # steady shears: dt = 0.002 <d> / v_wall (default rule: 0.001)
+        # Steady shears: dt = 0.002 <d> / v_wall (default rule: 0.001). Their bonded fraction and e are not
+        # converged at it (results/conv-long/: kappa +0.08 at 0.001 by gamma 2; README, "The studies").
+        "shear_step_fraction": 0.002,
         "yield_step_fraction": YIELD_STEP_FRACTION,
         # One setting at a time against the studies' own (base): dt doubled and halved, tol tightened.
         "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
@@ -100,6 +102,8 @@ SCALES = {
         # As the small scale. The convergence study (results/small/report.md) finds that dt = 0.004 and
         # 0.001 <d> / v_wall move peak q* and the void ratio by more than the seed scatter of 3 seeds at 0.002
         # (the scatter of the band thickness and of q*/p* covers them); 0.002 is the middle of the three.
+        # Sheared further (gamma 2.0, 5 seeds: scripts/studies/conv_long.sh, results/conv-long/), the bonded
+        # fraction is not converged at 0.002 and tol 1e-5 (biased low; README, "The studies", session 9).
         "shear_step_fraction": 0.002,
         "yield_step_fraction": YIELD_STEP_FRACTION,
         "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
