@@ -10,7 +10,6 @@ steady shears end at 0.5). Writes every run to CSV and prints, per LABEL, mean +
 setting and the paired differences from (0.002, 1e-5) with their standard errors."""
 from __future__ import annotations
 
-import csv
 import glob
 import json
 import os
@@ -18,6 +17,9 @@ import re
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from results_io import mean_std, write_csv  # noqa: E402
 
 KEYS = ["peak_q_star", "q_over_p", "void_ratio", "kappa", "band_thickness_d", "kappa_at_0.3", "kappa_at_0.5"]
 BASE = (0.002, 1e-5)
@@ -48,37 +50,34 @@ def load(out: str) -> dict:
 
 def main(argv: list[str]) -> None:
     out_csv, groups = argv[0], [g.split("=", 1) for g in argv[1:]]
-    with open(out_csv, "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["scheme", "step_fraction", "tol", "seed"] + KEYS)
-        for label, out in groups:
-            rows = load(out)
-            for k in sorted(rows):
-                w.writerow([label, f"{k[0]:g}", f"{k[1]:g}", k[2]] + [f"{rows[k][x]:.6g}" for x in KEYS])
-            print(f"\n{label} ({out}):\n")
-            print("| step_fraction | tol | seeds | " + " | ".join(KEYS) + " |")
-            print("|---|---|---|" + "---|" * len(KEYS))
-            settings = sorted({k[:2] for k in rows}, key=lambda x: (-x[0], -x[1]))
-            for st in settings:
-                sel = [rows[k] for k in rows if k[:2] == st]
+    table = []
+    for label, out in groups:
+        rows = load(out)
+        table += [[label, f"{k[0]:g}", f"{k[1]:g}", k[2]] + [f"{rows[k][x]:.6g}" for x in KEYS] for k in sorted(rows)]
+        print(f"\n{label} ({out}):\n")
+        print("| step_fraction | tol | seeds | " + " | ".join(KEYS) + " |")
+        print("|---|---|---|" + "---|" * len(KEYS))
+        settings = sorted({k[:2] for k in rows}, key=lambda x: (-x[0], -x[1]))
+        for st in settings:
+            sel = [rows[k] for k in rows if k[:2] == st]
 
-                def cell(x):
-                    v = [r[x] for r in sel]
-                    return f"{np.mean(v):.3g} +- {np.std(v, ddof=1):.2g}" if len(v) > 1 else f"{v[0]:.3g}"
-                print(f"| {st[0]:g} | {st[1]:g} | {len(sel)} | " + " | ".join(cell(x) for x in KEYS) + " |")
-            print(f"\npaired differences from {BASE}, mean +- standard error over the seeds both have:\n")
-            for st in settings:
-                if st == BASE:
-                    continue
-                parts, n = [], 0
-                for x in ("kappa", "void_ratio", "q_over_p", "kappa_at_0.5"):
-                    seeds = sorted(k[2] for k in rows if k[:2] == st and BASE + (k[2],) in rows)
-                    d = [rows[st + (s,)][x] - rows[BASE + (s,)][x] for s in seeds]
-                    n = len(d)
-                    se = np.std(d, ddof=1) / np.sqrt(n) if n > 1 else float("nan")
-                    parts.append(f"{x} {np.mean(d):+.3f} +- {se:.3f}")
-                print(f"- ({st[0]:g}, {st[1]:g}), {n} seeds: " + "; ".join(parts))
-
+            def cell(x):
+                m, sd, n = mean_std([r[x] for r in sel])
+                return f"{m:.3g} +- {sd:.2g}" if n > 1 else f"{m:.3g}"
+            print(f"| {st[0]:g} | {st[1]:g} | {len(sel)} | " + " | ".join(cell(x) for x in KEYS) + " |")
+        print(f"\npaired differences from {BASE}, mean +- standard error over the seeds both have:\n")
+        for st in settings:
+            if st == BASE:
+                continue
+            seeds = sorted(k[2] for k in rows if k[:2] == st and BASE + (k[2],) in rows)
+            n = len(seeds)
+            parts = []
+            for x in ("kappa", "void_ratio", "q_over_p", "kappa_at_0.5"):
+                m, sd, _ = mean_std([rows[st + (s,)][x] - rows[BASE + (s,)][x] for s in seeds])
+                se = sd / np.sqrt(n) if n > 1 else float("nan")
+                parts.append(f"{x} {m:+.3f} +- {se:.3f}")
+            print(f"- ({st[0]:g}, {st[1]:g}), {n} seeds: " + "; ".join(parts))
+    write_csv(out_csv, ["scheme", "step_fraction", "tol", "seed"] + KEYS, table)
 
 if __name__ == "__main__":
     main(sys.argv[1:])

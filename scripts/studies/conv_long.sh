@@ -5,7 +5,7 @@
 # measures over gamma >= 1.2 (scripts/studies/conv_long.py). About 40 min of CPU for the 20 base runs.
 #   scripts/studies/conv_long.sh [OUT] [CEMCD]     (defaults: /tmp/conv-long, build/standalone/cemcd)
 #   CONV_LONG_SETTINGS="0.004:1e-05 0.002:1e-05 0.001:1e-05 0.002:3e-06" CONV_LONG_SEEDS="1 2 3 4 5"
-# then: /usr/bin/python3 scripts/studies/conv_long.py OUT results/conv-long/runs.csv
+# then: /usr/bin/python3 scripts/studies/conv_long.py results/conv-long/runs.csv LABEL=OUT
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 out="${1:-/tmp/conv-long}"
