@@ -46,6 +46,16 @@ CONV_YIELD = {"n": 400, "sigma": 0.02, "gamma_max": 0.01, "base": [YIELD_STEP_FR
               "settings": [[0.001, 1e-5], [YIELD_STEP_FRACTION, 1e-5], [0.00025, 1e-5], [YIELD_STEP_FRACTION, 3e-6]],
               "seeds": [1, 2, 3]}
 
+# The cemented steady shears (and their convergence study, "conv") count only a bond's motion at a threshold
+# towards its rupture (contact.rupture = "plastic", README "The studies", session 10): with the SPEC's
+# displacement measure the NLGS creep of sticking bonds (what tol leaves each step, ~tol x dt per unit of
+# strain) breaks bonds, and their bonded fraction and e at gamma 1.2-2 moved with dt and tol beyond the
+# seed scatter (results/conv-long/: kappa 0.50 / 0.63 / 0.71 at step_fraction 0.004 / 0.002 / 0.001, 0.78
+# at tol 1e-6). With "plastic" (same runs) kappa is 0.77 / 0.80 at 0.002 / 0.001 and tol 1e-5, as the
+# displacement measure's at tol 1e-6; both measures agree in the converged model, where a sticking bond does
+# not move. The yield and Fig. 19 tests keep the SPEC's measure at their smaller dt (conv_yield study).
+STEADY_CONTACT = {"rupture": "plastic"}
+
 SCALES = {
     # Fits in ~30 min on 2 shared cores (measured: see the report).
     "small": {
@@ -66,8 +76,8 @@ SCALES = {
         "steady_gamma_max": 0.5,  # at tol 1e-5 a 1024-disk shear step takes ~3000 sweeps: ~1 h per 0.8 of gamma
         "steady_coh_sigma": [0.1],
         "surface": {0.1: [0.0, 0.3], 1.0: [0.0, 1.0]},
-        # Steady shears: dt = 0.002 <d> / v_wall (default rule: 0.001). Their bonded fraction and e are not
-        # converged at it (results/conv-long/: kappa +0.08 at 0.001 by gamma 2; README, "The studies").
+        # Steady shears: dt = 0.002 <d> / v_wall (default rule: 0.001), with STEADY_CONTACT (above): their
+        # bonded fraction moves by +0.03 +- 0.02 at 0.001 by gamma 2 (results/conv-long/, "plastic").
         "shear_step_fraction": 0.002,
         "yield_step_fraction": YIELD_STEP_FRACTION,
         # One setting at a time against the studies' own (base): dt doubled and halved, tol tightened.
@@ -103,7 +113,9 @@ SCALES = {
         # 0.001 <d> / v_wall move peak q* and the void ratio by more than the seed scatter of 3 seeds at 0.002
         # (the scatter of the band thickness and of q*/p* covers them); 0.002 is the middle of the three.
         # Sheared further (gamma 2.0, 5 seeds: scripts/studies/conv_long.sh, results/conv-long/), the bonded
-        # fraction is not converged at 0.002 and tol 1e-5 (biased low; README, "The studies", session 9).
+        # fraction was not converged at 0.002 and tol 1e-5 with the SPEC's rupture measure (biased low; README,
+        # "The studies", session 9); the steady shears now use STEADY_CONTACT (session 10). The paper-scale
+        # steady shear at sigma* = 0.02 (results/paper-study/) ran with the SPEC's measure.
         "shear_step_fraction": 0.002,
         "yield_step_fraction": YIELD_STEP_FRACTION,
         "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
@@ -204,10 +216,12 @@ def _shear(sigma: float, gamma_max: float, step_fraction, n: int = 0) -> dict:
 
 
 def _from_case(src: str, material: str, stages: list, solver: dict, checkpoint_every: int = 20000,
-               rows_every_step: bool = False) -> dict:
+               rows_every_step: bool = False, contact: dict | None = None) -> dict:
     """A test from sample `src`. rows_every_step: a series row every step (tests whose q* peaks within their
-    first few steps), else each stage kind's default rows."""
+    first few steps), else each stage kind's default rows. contact: its [contact] table (e.g. STEADY_CONTACT)."""
     case = {"sample": {"from": f"../runs/{src}"}, "solver": dict(solver)}
+    if contact:
+        case["contact"] = dict(contact)
     case.update(_laws(material))
     case["stage"] = stages
     case["output"] = {"checkpoint_every": checkpoint_every}
@@ -273,7 +287,8 @@ def build_runs(scale: str) -> list[Run]:
         for s in sigmas:
             name = f"steady_{mat}_s{fmt_sigma(s)}"
             stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
-            case = _from_case(ref[mat], mat, stages, TEST_SOLVER, P.get("steady_checkpoint_every", 20000))
+            case = _from_case(ref[mat], mat, stages, TEST_SOLVER, P.get("steady_checkpoint_every", 20000),
+                              contact=STEADY_CONTACT if mat == "cem" else None)
             runs.append(Run(name, "steady", case, [ref[mat]],
                             {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))
 
@@ -304,8 +319,10 @@ def build_runs(scale: str) -> list[Run]:
                 solver = {"tol": tol, "tol_max": 100 * tol, "max_iter": TEST_SOLVER["max_iter"],
                           "extrapolate": TEST_SOLVER["extrapolate"]}
                 stages = [_test_confine(C["sigma"], P), _shear(C["sigma"], C["gamma_max"], f)]
-                # Its peak q* comes within a few steps, as in the yield tests.
-                case = _from_case(src, "cem", stages, solver, rows_every_step=True)
+                # Its peak q* comes within a few steps, as in the yield tests. "conv" checks the steady
+                # shears' settings, so it has their rupture measure; "conv_yield" the yield tests'.
+                case = _from_case(src, "cem", stages, solver, rows_every_step=True,
+                                  contact=STEADY_CONTACT if study == "conv" else None)
                 runs.append(Run(name, study, case, [src],
                                 {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
                                  "sigma_star": C["sigma"]}))

@@ -52,7 +52,10 @@ template <class A> void fields(A& a, Wall& w) {
   a(w.present); a(w.y); a(w.x_shift); a(w.mode); a(w.sigma); a(w.mass);
 }
 template <class A> void fields(A& a, ContactLaw& l) { a(l.h); a(l.sigma_a); a(l.mu_s); a(l.mu_r); }
-template <class A> void fields(A& a, BondKinetics& k) { a(k.delta_c); a(k.omega); a(k.creation); }
+template <class A> void fields(A& a, BondKinetics& k) {
+  a(k.delta_c); a(k.omega); a(k.creation);
+  if (a.version() >= 7) a(k.rupture);  // versions 4-6: displacement
+}
 template <class A> void fields(A& a, SolverSettings& s) {
   a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin); a(s.creep_correction);
   if (a.version() >= 5) a(s.extrapolate);  // version 4: plain NLGS (0)

@@ -24,9 +24,9 @@
 
 namespace cemcd::cli {
 
-inline constexpr std::uint32_t kCheckpointVersion = 6;
-// Versions 4 (no solver.extrapolate; read as 0) and 5 (no solver.threads;
-// read as 1) are still read.
+inline constexpr std::uint32_t kCheckpointVersion = 7;
+// Versions 4 (no solver.extrapolate; read as 0), 5 (no solver.threads;
+// read as 1) and 6 (no contact.rupture; read as displacement) are still read.
 inline constexpr std::uint32_t kOldestReadable = 4;
 
 struct Checkpoint {

@@ -42,6 +42,11 @@ BondCreation bond_from_name(const std::string& name) {
   return BondCreation::Touching;  // "touching"; other names are refused by `choices`
 }
 
+// --- [contact] rupture ---
+const char* rupture_name(BondRupture r) {
+  return r == BondRupture::Plastic ? "plastic" : "displacement";
+}
+
 // Which ContactLaw(s) of a case a law table writes: [contact] writes both the
 // bonded and the unbonded law of "steps" stages (an unbonded contact gets
 // f_a = 0 from the core whatever h and sigma_a); [construction], [initial]
@@ -173,6 +178,13 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        "touching: pairs within delta_c at the start are bonded; always: also new ones; never",
        [](CaseDef& c, std::size_t, const KeyValue& v) {
          c.world.kinetics.creation = bond_from_name(text(v));
+       }});
+  add({"contact", "rupture", T::String, "-", rupture_name(kinetics.rupture), false, any_value(),
+       {"displacement", "plastic"}, {},
+       "what breaks a bond: displacement: its point's motion out of Omega (SPEC); plastic: only the motion "
+       "in steps at a threshold (opening, sliding, rolling), not a sticking bond's NLGS creep",
+       [](CaseDef& c, std::size_t, const KeyValue& v) {
+         c.world.kinetics.rupture = text(v) == "plastic" ? BondRupture::Plastic : BondRupture::Displacement;
        }});
 
   // [solver]

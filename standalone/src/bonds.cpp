@@ -32,6 +32,41 @@ void frames(const WorldState& s, const Contact& ct, Frame& fi, Frame& fj) {
   }
 }
 
+// The same frames at the start of the step: the positions less what
+// update_positions() added (dt times the velocity each body moved with).
+void frames_before_step(const WorldState& s, const Contact& ct, Frame& fi, Frame& fj) {
+  const Disks& d = s.disks;
+  const std::size_t n = d.size();
+  const double dt = s.solver.dt;
+  auto moved = [&](std::int32_t k) -> const SolverBody* {
+    const std::uint8_t f = d.flags[k];
+    if (f & kFixed) return nullptr;
+    return (f & kOnBottomWall) ? &d.solver[n] : (f & kOnTopWall) ? &d.solver[n + 1] : &d.solver[k];
+  };
+  auto disk_frame = [&](std::int32_t k, double x_shift) {
+    const SolverBody* b = moved(k);
+    const double vx = b ? b->vx : 0.0, vy = b ? b->vy : 0.0, w = b ? b->w : 0.0;
+    const double th = d.theta[k] - dt * w;
+    return Frame{d.x[k] - dt * vx + x_shift, d.y[k] - dt * vy, std::cos(th), std::sin(th)};
+  };
+  fi = disk_frame(ct.i, 0.0);
+  if (ct.j == kBottomWall) {
+    fj = Frame{s.bottom.x_shift, s.bottom.y, 1.0, 0.0};
+  } else if (ct.j == kTopWall) {
+    const SolverBody& top = d.solver[n + 1];
+    fj = Frame{s.top.x_shift - dt * top.vx, s.top.y - dt * top.vy, 1.0, 0.0};
+  } else {
+    fj = disk_frame(ct.j, ct.shift * s.width);
+  }
+}
+
+// Where B's bonded material point is in A's frame, given the two frames.
+Vec2 point_in_anchor(const Contact& c, const Frame& fi, const Frame& fj) {
+  const Frame& fa = c.anchor ? fj : fi;
+  const Frame& fb = c.anchor ? fi : fj;
+  return fa.to_body(fb.to_world(c.point_b));
+}
+
 }  // namespace
 
 void anchor_bond(const WorldState& s, Contact& c) {
@@ -66,10 +101,25 @@ void anchor_bond(const WorldState& s, Contact& c) {
 double bond_displacement(const WorldState& s, const Contact& c) {
   Frame fi, fj;
   frames(s, c, fi, fj);
-  const Frame& fa = c.anchor ? fj : fi;
-  const Frame& fb = c.anchor ? fi : fj;
-  const Vec2 now = fa.to_body(fb.to_world(c.point_b));
-  return std::hypot(now.x - c.ref_a[0], now.y - c.ref_a[1]);
+  const Vec2 now = point_in_anchor(c, fi, fj);
+  // Plastic rupture: the zone has moved with the point while the bond stuck
+  // (by creep_t, creep_r: x, y in A's frame, m; see shift_zone_if_stuck).
+  const bool plastic = s.kinetics.rupture == BondRupture::Plastic;
+  const double zx = c.ref_a[0] + (plastic ? c.creep_t : 0.0f);
+  const double zy = c.ref_a[1] + (plastic ? c.creep_r : 0.0f);
+  return std::hypot(now.x - zx, now.y - zy);
+}
+
+void shift_zone_if_stuck(const WorldState& s, Contact& c, const Constraint& con, const SolveLaws& laws) {
+  if (!bond_sticks(c, con, laws)) return;
+  Frame fi, fj, fi0, fj0;
+  frames(s, c, fi, fj);
+  frames_before_step(s, c, fi0, fj0);
+  const Vec2 now = point_in_anchor(c, fi, fj), before = point_in_anchor(c, fi0, fj0);
+  // The shift is small (creep, ~1e-10 m a step): kept apart from ref_a (~r),
+  // where single precision could not hold it.
+  c.creep_t = static_cast<float>(c.creep_t + (now.x - before.x));
+  c.creep_r = static_cast<float>(c.creep_r + (now.y - before.y));
 }
 
 int break_bonds(WorldState& s, const std::vector<Constraint>* cs) {
@@ -83,6 +133,7 @@ int break_bonds(WorldState& s, const std::vector<Constraint>* cs) {
       // Opened at full tension this step: the bond now holds the new gap.
       c.gap0 = static_cast<float>(std::max(pair_geometry(s, c).gap, 0.0));
     }
+    if (have_cs && s.kinetics.rupture == BondRupture::Plastic) shift_zone_if_stuck(s, c, (*cs)[k], laws);
     const double l = c.j < 0 ? 2.0 * s.disks.r[c.i] : s.disks.r[c.i] + s.disks.r[c.j];
     if (bond_displacement(s, c) > s.kinetics.omega * l) {
       c.bonded = 0;  // for good: the contact takes the unbonded (residual) law

@@ -16,6 +16,12 @@ void anchor_bond(const WorldState& s, Contact& c);
 // Distance the bonded material point has moved in the anchor's frame, m.
 double bond_displacement(const WorldState& s, const Contact& c);
 
+// Plastic rupture (BondRupture::Plastic): if the bond stuck this step (known
+// from the step's constraint), move its zone by what its point moved in the
+// step (creep), so that only the motion at a threshold counts towards Omega.
+// Runs after update_positions(), which it undoes to find the step's start.
+void shift_zone_if_stuck(const WorldState& s, Contact& c, const Constraint& con, const SolveLaws& laws);
+
 // Break every bond whose point has left Omega * l. Returns the number broken.
 // First, a bond that opened at full tension during the step (known from the
 // step's constraints, if given) takes its new gap as the one it holds.

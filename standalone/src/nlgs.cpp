@@ -151,7 +151,9 @@ SolveLaws solve_laws(const WorldState& s) {
   L.h = s.bonded_law.h;
   L.sigma_a = s.bonded_law.sigma_a;
   L.dt = s.solver.dt;
-  L.beta = s.solver.creep_correction;
+  // Plastic rupture: no tangential or rolling creep is steered back (the
+  // creep fields then hold the bond zone's shift, bonds.cpp).
+  L.beta = s.kinetics.rupture == BondRupture::Plastic ? 0.0 : s.solver.creep_correction;
   return L;
 }
 
@@ -556,7 +558,22 @@ bool opened_at_full_tension(const Contact& ct, const Constraint& c, const SolveL
   return S <= eps * (fa + std::abs(ct.impulse[0]));
 }
 
+bool bond_sticks(const Contact& ct, const Constraint& c, const SolveLaws& L) {
+  if (!ct.bonded) return false;
+  if (c.a < 0) return true;  // outside the solve: nothing moves the two sides apart
+  const Derived d = derive(ct, c, L);
+  const double* P = ct.impulse;
+  const double S = P[0] + d.fa;
+  const double eps = 1e-9;
+  const bool open = S <= eps * (d.fa + std::abs(P[0]));
+  const bool slide = std::abs(P[1]) >= (1.0 - eps) * d.mu * S;
+  const bool roll = d.mur <= 0.0 || std::abs(P[2]) >= (1.0 - eps) * d.mur * S;
+  return !open && !slide && !roll;
+}
+
 void store(const std::vector<Constraint>& cs, WorldState& s) {
+  // Plastic rupture keeps the bond zone's shift in the creep fields (bonds.cpp).
+  if (s.kinetics.rupture == BondRupture::Plastic) return;
   const SolveLaws L = solve_laws(s);
   const double dt = s.solver.dt;
   const std::vector<SolverBody>& bodies = s.disks.solver;

@@ -85,6 +85,10 @@ void store(const std::vector<Constraint>& cs, WorldState& s);
 // (its bond then holds the new gap: see break_bonds).
 bool opened_at_full_tension(const Contact& ct, const Constraint& c, const SolveLaws& laws);
 
+// An intact bond that stuck this step: below its tensile, sliding and rolling
+// thresholds (a bond without rolling resistance rolls freely, so never sticks).
+bool bond_sticks(const Contact& ct, const Constraint& c, const SolveLaws& laws);
+
 // Number of contacts in the solve.
 std::size_t count_active(const std::vector<Constraint>& cs);
 

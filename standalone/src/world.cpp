@@ -185,7 +185,24 @@ void World::set_laws(const ContactLaw& bonded, const ContactLaw& unbonded) {
   impl_->s.bonded_law = bonded;
   impl_->s.unbonded_law = unbonded;
 }
-void World::set_kinetics(const BondKinetics& k) { impl_->s.kinetics = k; }
+void World::set_kinetics(const BondKinetics& k) {
+  WorldState& s = impl_->s;
+  if (k.rupture != s.kinetics.rupture) {
+    // The creep fields change meaning (types.hpp, BondRupture): a step's
+    // creep to steer back, or the plastic zone's shift. Into plastic: the
+    // zone starts where it is (the last step's creep is dropped). Out of it:
+    // the shift goes into the zone's centre, so that the displacement
+    // counted so far is kept.
+    for (Contact& c : s.contacts) {
+      if (c.bonded && s.kinetics.rupture == BondRupture::Plastic) {
+        c.ref_a[0] += c.creep_t;
+        c.ref_a[1] += c.creep_r;
+      }
+      c.creep_t = c.creep_r = 0.0f;
+    }
+  }
+  s.kinetics = k;
+}
 void World::set_solver(const SolverSettings& st) {
   WorldState& s = impl_->s;
   // Stored impulses are forces x dt: rescale them so that the reported forces

@@ -1,7 +1,11 @@
 // Cemented bonds: tension up to f_a = h l sigma_a, rupture after Omega, and
-// the rolling threshold through the tangential-rolling coupling.
+// the rolling threshold through the tangential-rolling coupling; both
+// rupture measures (contact.rupture: displacement, plastic).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "bonds.hpp"
 #include "helpers.hpp"
 
 using namespace cemcd;
@@ -53,8 +57,12 @@ TEST(Bonds, TensionBelowThresholdHolds) {
 }
 
 TEST(Bonds, TensionAboveThresholdOpensAndBreaksAfterOmega) {
+  // The same step with either rupture measure: opening at f_a is plastic.
+  for (BondRupture mode : {BondRupture::Displacement, BondRupture::Plastic}) {
+  SCOPED_TRACE(mode == BondRupture::Plastic ? "plastic" : "displacement");
   DiskDef b;
   WorldDef def = bonded_pair(false, b);
+  def.kinetics.rupture = mode;
   const double l = 0.01, fa = 0.1 * l * 30e3, dt = def.solver.dt;
   b.fx = 1.5 * fa;
   def.disks.push_back(b);
@@ -83,6 +91,7 @@ TEST(Bonds, TensionAboveThresholdOpensAndBreaksAfterOmega) {
   world.step();
   EXPECT_NEAR(world.disks()[1].vx - v0, dt * 1.5 * fa / m, 1e-12);
   for (const ContactView& c : world.contacts()) EXPECT_FALSE(c.bonded);
+  }
 }
 
 TEST(Bonds, RollingThresholdThroughTangentialCoupling) {
@@ -110,9 +119,12 @@ TEST(Bonds, RollingThresholdThroughTangentialCoupling) {
     EXPECT_NEAR(world.disks()[1].vx, 0.0, 1e-12);
     EXPECT_NEAR(world.disks()[1].w, 0.0, 1e-10);
   }
-  {
+  int broke_at_by_mode[2] = {-1, -1};
+  for (BondRupture mode : {BondRupture::Displacement, BondRupture::Plastic}) {
+    SCOPED_TRACE(mode == BondRupture::Plastic ? "plastic" : "displacement");
     DiskDef b;
     WorldDef def = bonded_pair(true, b);
+    def.kinetics.rupture = mode;
     b.fx = 1.2 * F_roll;
     def.disks.push_back(b);
     World world(def);
@@ -130,5 +142,49 @@ TEST(Bonds, RollingThresholdThroughTangentialCoupling) {
       if (world.step().bonds_broken > 0) broke_at = k;
     }
     EXPECT_GT(broke_at, 0) << "rolling moves the bonded point out of Omega";
+    broke_at_by_mode[mode == BondRupture::Plastic] = broke_at;
   }
+  // Rolling at its bound is plastic: the same step with either measure.
+  EXPECT_EQ(broke_at_by_mode[0], broke_at_by_mode[1]);
+}
+
+TEST(Bonds, PlasticRuptureZoneFollowsAStickingBondsCreep) {
+  // Three bonded disks (a rigid triangle) pushed off their centre of mass:
+  // the cluster spins up, the forces its bonds carry (far below their
+  // thresholds) turn every step, and the NLGS at a loose tol leaves a
+  // residual each step, so the bonded points creep. With contact.rupture =
+  // plastic (no tangential or rolling creep steered back) the rupture zone
+  // moves with the point while the bond sticks: the distance that counts
+  // towards Omega stays at round-off while the point itself has crept
+  // (with the displacement measure it all counts: 5.5e-8 m here, ~1e-3 Omega l).
+  WorldDef def = base_def();
+  def.bonded_law = cement(0.0167);
+  def.kinetics.creation = BondCreation::Touching;
+  def.kinetics.rupture = BondRupture::Plastic;
+  def.solver.tol = 1e-3;
+  def.solver.tol_max = 1e-2;
+  const double r = 0.005;
+  const double xs[3] = {0.0, 2 * r, r}, ys[3] = {0.0, 0.0, r * std::sqrt(3.0)};
+  for (int k = 0; k < 3; ++k) {
+    DiskDef d = disk(xs[k], ys[k], r);
+    if (k == 0) d.fx = 0.2;  // N/m
+    def.disks.push_back(d);
+  }
+  World world(def);
+  for (int k = 0; k < 4000; ++k) ASSERT_EQ(world.step().bonds_broken, 0);
+  ASSERT_GT(std::abs(world.disks()[0].w), 1.0) << "the cluster spins (rad/s)";
+  WorldState geometric = world.state();
+  geometric.kinetics.rupture = BondRupture::Displacement;
+  ASSERT_EQ(world.state().contacts.size(), 3u);
+  double crept = 0.0, counted = 0.0;
+  for (const Contact& c : world.state().contacts) {
+    ASSERT_TRUE(c.bonded);
+    crept = std::max(crept, detail::bond_displacement(geometric, c));
+    counted = std::max(counted, detail::bond_displacement(world.state(), c));
+  }
+  std::printf("crept %.3g m, counted towards Omega %.3g m\n", crept, counted);
+  // The anchor points are single precision: ~5e-10 m at r = 5e-3 m, so a
+  // freshly anchored bond already reads up to ~3e-10 m.
+  EXPECT_GT(crept, 1e-8) << "the points crept (m)";
+  EXPECT_LT(counted, 1e-9) << "none of it counts towards Omega (m)";
 }

@@ -76,10 +76,12 @@ struct ShearTest {
 };
 
 // Confinement then shear of a copy of the built sample.
-ShearTest shear(const Built& b, const ProtocolLaws& laws, double sigma_star, double gamma_max) {
+ShearTest shear(const Built& b, const ProtocolLaws& laws, double sigma_star, double gamma_max,
+                BondRupture rupture = BondRupture::Displacement) {
   // The tests' tolerance of the studies (scripts/studies/studies.py): at 1e-4 the NLGS leaves a
   // spurious creep that breaks bonds and adds shear strength (convergence study).
   WorldState s(b.state);
+  s.kinetics.rupture = rupture;
   s.solver.tol = 1e-5;
   s.solver.tol_max = 1e-3;
   s.solver.max_iter = 3000;
@@ -148,8 +150,8 @@ TEST_F(PaperTrends, CementedSampleIsLooserThanTheCohesionlessReference) {
   EXPECT_LT(reference_->void_ratio, 0.35) << "a cohesionless packing of disks is dense";
 }
 
-TEST_F(PaperTrends, RigidPlasticPeakThenSofteningWithNearlyConstantMeanStress) {
-  const ShearTest t = shear(*cemented_, cemented_laws(), 0.02, 0.3);
+// Fig. 13: the steady shear at sigma* = 0.02, to gamma 0.3.
+static void expect_rigid_plastic_peak_then_softening(const ShearTest& t) {
   ASSERT_GT(t.history.size(), 20u);
   if (std::getenv("CEMCD_TREND_DUMP"))
     for (std::size_t k = 0; k < t.history.size(); ++k)
@@ -189,6 +191,16 @@ TEST_F(PaperTrends, RigidPlasticPeakThenSofteningWithNearlyConstantMeanStress) {
   // The bonds break as the sample is sheared: kappa decreases.
   EXPECT_LT(t.kappa.back(), t.kappa.front() - 0.05);
   EXPECT_LT(t.kappa.back(), 0.95);
+}
+
+TEST_F(PaperTrends, RigidPlasticPeakThenSofteningWithNearlyConstantMeanStress) {
+  expect_rigid_plastic_peak_then_softening(shear(*cemented_, cemented_laws(), 0.02, 0.3));
+}
+
+TEST_F(PaperTrends, RigidPlasticPeakThenSofteningWithPlasticRupture) {
+  // The same with contact.rupture = plastic (the studies' steady shears).
+  expect_rigid_plastic_peak_then_softening(
+      shear(*cemented_, cemented_laws(), 0.02, 0.3, BondRupture::Plastic));
 }
 
 TEST_F(PaperTrends, DilationAtLowStressContractionAtHighStress) {

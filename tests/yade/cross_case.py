@@ -3,13 +3,15 @@
 periodic in x, a bottom and a top wall, gravity, random initial velocities, one
 fixed disk and one disk under a constant force. Writes CASE.toml for
 `cemcd run` (the plugin test reads the same file with tomllib).
-    python3 tests/yade/cross_case.py OUT.toml [STEPS]
+    python3 tests/yade/cross_case.py OUT.toml [STEPS] [RUPTURE]
+RUPTURE: the contact.rupture measure, "displacement" (default) or "plastic".
 """
 import random
 import sys
 
 out = sys.argv[1]
 steps = int(sys.argv[2]) if len(sys.argv) > 2 else 300
+rupture = sys.argv[3] if len(sys.argv) > 3 else "displacement"
 rng = random.Random(12345)
 d_mean = 0.01
 ncol, nrow = 6, 6
@@ -41,7 +43,7 @@ with open(out, 'w') as f:
     f.write('[world]\ngravity = [0.0, -9.81]\ndensity = 2600.0\n')
     f.write(f'periodic_width = {num(width)}\nbottom_wall = 0.0\ntop_wall = {num(top)}\n\n')
     f.write('[contact]\nh = 0.1\nsigma_a = 30e3\nmu_s = 0.3\nmu_r = 0.0167\ndelta_c = 0.005\nomega = 0.005\n'
-            'bond = "touching"\n\n')
+            f'bond = "touching"\nrupture = "{rupture}"\n\n')
     f.write('[solver]\ndt = 2e-4\ntol = 1e-6\ntol_max = 1e-4\nmax_iter = 2000\n\n')
     for d in disks:
         f.write('[[disk]]\n')

@@ -43,7 +43,8 @@ bottom = O.bodies.append(utils.box((0.5 * width, W['bottom_wall'] - 0.005, 0.0),
 O.periodic = True
 O.cell.setBox((width, 1.0, 0.1))
 eng = CemcdEngine(label='cd', gravity=(W['gravity'][0], W['gravity'][1], 0.0), bottomWallId=bottom,
-                  topWall=W['top_wall'], bondCreation=C['bond'], lawSet='single', tol=S['tol'],
+                  topWall=W['top_wall'], bondCreation=C['bond'],
+                  bondRupture=C.get('rupture', 'displacement'), lawSet='single', tol=S['tol'],
                   tolMax=S['tol_max'], maxIter=S['max_iter'])
 O.engines = [eng]
 O.dt = S['dt']
@@ -118,7 +119,7 @@ for key in set(mine) & set(theirs):
         print('bond state differs at', key)
     nb += int(c[7])
 summary = ', '.join(f'{k} {v:.2e}' for k, v in sorted(worst.items()))
-print(f'[cross] {len(disks)} disks, {len(contacts)} contacts ({nb} bonded), {steps} steps; '
+print(f'[cross] rupture {C.get("rupture", "displacement")}: {len(disks)} disks, {len(contacts)} contacts ({nb} bonded), {steps} steps; '
       f'largest relative differences: {summary}')
 if ok:
     print(f'PASS: cross_standalone: plugin == standalone to {TOL:g} relative')

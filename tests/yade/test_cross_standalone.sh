@@ -34,11 +34,15 @@ fi
 SO=build-yade/yade-prefix/lib/x86_64-linux-gnu/yade-double/cemcd/libcemcd_yade.so
 [ -e "$SO" ] && ! [ "$newest" -nt "$SO" ] || { trap - EXIT; result FAIL "$SO is missing or older than $newest"; }
 echo "[test] standalone: $BIN ($(g++ --version | head -n 1))"
-D=build-yade/tests/cross
-rm -rf "$D"; mkdir -p "$D"
-/usr/bin/python3 tests/yade/cross_case.py "$D/case.toml" 300
-"$BIN" run "$D/case.toml" --out "$D/standalone" >"$LOG" 2>&1 || { cat "$LOG"; trap - EXIT; result FAIL "cemcd run failed"; }
-scripts/yade/run_yade.sh --python tests/yade/cross_standalone.py "$D" >"$LOG" 2>&1 || { cat "$LOG"; trap - EXIT; result FAIL "plugin differs from the standalone (see above)"; }
-grep '^\[cross\]' "$LOG"
+# Both rupture measures (contact.rupture; the plugin's bondRupture).
+for RUPTURE in displacement plastic; do
+    D=build-yade/tests/cross-$RUPTURE
+    rm -rf "$D"; mkdir -p "$D"
+    /usr/bin/python3 tests/yade/cross_case.py "$D/case.toml" 300 "$RUPTURE"
+    "$BIN" run "$D/case.toml" --out "$D/standalone" >"$LOG" 2>&1 || { cat "$LOG"; trap - EXIT; result FAIL "cemcd run failed ($RUPTURE)"; }
+    scripts/yade/run_yade.sh --python tests/yade/cross_standalone.py "$D" >"$LOG" 2>&1 || { cat "$LOG"; trap - EXIT; result FAIL "plugin differs from the standalone ($RUPTURE; see above)"; }
+    grep '^\[cross\]' "$LOG"
+    passed="$(grep '^PASS' "$LOG" | sed 's/^PASS: cross_standalone: //')"
+done
 trap - EXIT
-result PASS "$(grep '^PASS' "$LOG" | sed 's/^PASS: cross_standalone: //') (host $(g++ -dumpfullversion) vs chroot gcc 14)"
+result PASS "$passed, both rupture measures (host $(g++ -dumpfullversion) vs chroot gcc 14)"

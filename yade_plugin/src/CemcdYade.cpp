@@ -66,6 +66,13 @@ namespace {
 		return "touching";
 	}
 
+	cemcd::BondRupture rupture_from(const std::string& s)
+	{
+		if (s == "displacement") return cemcd::BondRupture::Displacement;
+		if (s == "plastic") return cemcd::BondRupture::Plastic;
+		fail("bondRupture must be 'displacement' or 'plastic' (got '" + s + "')");
+	}
+
 	// The protocol's three laws from the material (paper Table I).
 	cemcd::ProtocolLaws laws_of(const CemcdMat& m, Real stressScale, Real dMean)
 	{
@@ -250,6 +257,7 @@ void CemcdEngine::build()
 	def.kinetics.delta_c      = mat->delta_c;
 	def.kinetics.omega        = mat->omega;
 	def.kinetics.creation     = creation_from(bondCreation);
+	def.kinetics.rupture      = rupture_from(bondRupture);
 	def.solver.dt             = scene->dt;
 	def.solver.tol            = tol;
 	def.solver.tol_max        = tolMax;
@@ -361,7 +369,10 @@ void CemcdEngine::applyControls()
 	k.delta_c             = m.mat->delta_c;
 	k.omega               = m.mat->omega;
 	k.creation            = creation_from(bondCreation);
-	if (k.delta_c != s.kinetics.delta_c || k.omega != s.kinetics.omega || k.creation != s.kinetics.creation) w.set_kinetics(k);
+	k.rupture             = rupture_from(bondRupture);
+	if (k.delta_c != s.kinetics.delta_c || k.omega != s.kinetics.omega || k.creation != s.kinetics.creation
+	    || k.rupture != s.kinetics.rupture)
+		w.set_kinetics(k);
 
 	if (gravity[0] != s.gravity.x || gravity[1] != s.gravity.y) w.set_gravity(cemcd::Vec2 { gravity[0], gravity[1] });
 

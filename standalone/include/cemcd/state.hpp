@@ -90,8 +90,11 @@ struct alignas(64) Contact {
   // ~5e-10 m at a radius of 5e-3 m.
   float point_b[2] = {0.0f, 0.0f};  // m
   float ref_a[2] = {0.0f, 0.0f};    // m
-  float creep_t = 0.0f;             // m   (see gap0)
-  float creep_r = 0.0f;             // rad (see gap0)
+  // With BondRupture::Plastic (types.hpp) nothing of the slip and rotation is
+  // steered back, and these two hold instead how far the rupture zone has
+  // moved with the sticking bond: x, y in A's frame, m (bonds.cpp).
+  float creep_t = 0.0f;             // m   (see gap0; plastic: zone shift x, m)
+  float creep_r = 0.0f;             // rad (see gap0; plastic: zone shift y, m)
 };
 static_assert(sizeof(Contact) == 64, "Contact: one cache line");
 

@@ -44,10 +44,24 @@ enum class BondCreation : std::uint8_t {
 };
 
 // Bond kinetics (paper Sec. II B 3, Fig. 6), both relative to l.
+// What moves a bonded point towards the edge of Omega (SPEC section 1).
+// Displacement: all of its motion in the anchor's frame (SPEC). Plastic: only
+// the steps in which the bond sat at a threshold (opening at f_a, sliding,
+// rolling); a step in which it stuck moves the zone with it, so the NLGS
+// residual (creep) of a rigid bond cannot break it. In the converged model a
+// sticking bond does not move, so both agree; with a finite tolerance they
+// differ (README, "The studies": the steady shears' dt and tol dependence).
+// With Plastic no tangential or rolling creep is steered back (the gap's is).
+enum class BondRupture : std::uint8_t {
+  Displacement,
+  Plastic,
+};
+
 struct BondKinetics {
   double delta_c = 0.005;  // creation gap / l, dimensionless
   double omega = 0.005;    // radius of the rupture zone Omega / l, dimensionless
   BondCreation creation = BondCreation::Touching;
+  BondRupture rupture = BondRupture::Displacement;
 };
 
 struct SolverSettings {
