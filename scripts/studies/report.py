@@ -358,6 +358,16 @@ def section_fig19(st, R, L):
                  ", ".join(f"q* = {f(b)} at e = {f(c)}" for _, b, c in q) + ".")
 
 
+def _rupture_of(st, study: str) -> str:
+    """contact.rupture of the first cemented case of a study, as run (absent: the default, displacement)."""
+    import tomllib
+    for n in st.names(study):
+        path = st.out / "cases" / f"{n}.toml"
+        if path.exists() and "_coh_" not in n:
+            return tomllib.loads(path.read_text()).get("contact", {}).get("rupture", "displacement")
+    return "n/a"
+
+
 def _solver_of(st, study: str) -> str:
     """The [solver] table of the first case of a study, as run (OUT/cases/NAME.toml)."""
     import tomllib
@@ -500,6 +510,10 @@ def write_report(out) -> Path:
          f"{P['shear_step_fraction'] or 'default 0.001'}; yield and Fig. 19 tests "
          f"{P.get('yield_step_fraction', P['shear_step_fraction'])} (their peak comes within a few steps); see the "
          "two convergence studies for their effect.",
+         f"- bond rupture measure (contact.rupture): cemented steady shears {_rupture_of(st, 'steady')}, convergence "
+         f"study of the steady shears {_rupture_of(st, 'conv')}; K0, yield and Fig. 19 tests "
+         f"{_rupture_of(st, 'yield')} (plastic: only the motion in steps at a threshold counts towards Omega; "
+         "README, \"The studies\").",
          "- the tests start from the sample densified at sigma* = 0.01 (`[sample] from`), as in the paper."]
     missing = [n for n in st.runs if not st.done(n)]
     if missing:

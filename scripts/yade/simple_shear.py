@@ -6,7 +6,8 @@ move with it, up to gamma_max).
 
     scripts/yade/run_yade.sh --python scripts/yade/simple_shear.py --out DIR \
         (--load DIR/packing.xml.bz2 | --json packing.json [--cohesionless]) \
-        [--sigma-star 0.02] [--gamma-max 0.3] [--rate 0.01] [--max-iter N] [--tol T]
+        [--sigma-star 0.02] [--gamma-max 0.3] [--rate 0.01] [--max-iter N] [--tol T] \
+        [--rupture displacement|plastic]
 
 --load continues a scene saved by packing.py (O.load: the World's state,
 bonds and all); --json builds a fresh scene from packing.py's packing.json
@@ -84,6 +85,10 @@ if __name__ == '__main__':
     ap.add_argument('--max-time', type=float, default=200.0, help='confinement: s of simulated time at most')
     ap.add_argument('--tol', type=float, default=None,
                     help='NLGS tolerance (tolMax = 100 tol, as in the studies); default: the engine\'s (1e-6)')
+    ap.add_argument('--rupture', choices=['displacement', 'plastic'], default=None,
+                    help="the engine's bondRupture (the standalone contact.rupture): 'plastic' counts only the motion "
+                         "at a threshold towards Omega, as the studies' cemented steady shears; default: the engine's "
+                         "('displacement', or the loaded scene's)")
     ap.add_argument('--gamma-from', type=float, default=None, help='steady state from this gamma (default gamma_max/2)')
     ap.add_argument('--row-gamma', type=float, default=cy.SHEAR_ROW_GAMMA,
                     help='a series row every this much gamma while shearing (the standalone program: 0.005)')
@@ -95,6 +100,8 @@ if __name__ == '__main__':
     kw = {} if args.max_iter is None else dict(maxIter=args.max_iter)
     if args.tol is not None:  # as the studies do: tol_max = 100 tol
         kw.update(tol=args.tol, tolMax=100.0 * args.tol)
+    if args.rupture is not None:
+        kw.update(bondRupture=args.rupture)
     if args.load:
         O.load(args.load)
         eng = [e for e in O.engines if isinstance(e, CemcdEngine)][0]

@@ -67,6 +67,10 @@ def test_cases_are_valid_toml_with_known_structure(scale, tmp_path):
         if r.meta.get("material") == "coh":
             for t in ("construction", "initial", "residual"):
                 assert case[t] == {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0}
+        # The rupture measure: plastic for the cemented steady shears and their convergence study (converged
+        # in dt and tol, results/conv-long/), the SPEC's (no key) for every other run.
+        plastic = r.study == "conv" or (r.study == "steady" and r.meta.get("material") == "cem")
+        assert case.get("contact", {}).get("rupture") == ("plastic" if plastic else None), r.name
     # Dependency order: every source is scheduled before (sorted by priority) or is a sample run.
     man = json.loads((tmp_path / "study.json").read_text())
     assert {r["name"] for r in man["runs"]} == set(names)
