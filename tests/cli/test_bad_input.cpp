@@ -147,6 +147,7 @@ TEST(cli_bad_input, NegativeStrength) {
 
 TEST(cli_bad_input, BadBondString) {
   expect_rejected(valid_case() + "[contact]\nbond = \"sometimes\"\n", R"(contact\.bond.*touching.*sometimes)");
+  expect_rejected(valid_case() + "[contact]\nrupture = \"creep\"\n", R"(contact\.rupture.*displacement.*plastic.*creep)");
 }
 
 TEST(cli_bad_input, ZeroDensity) {
