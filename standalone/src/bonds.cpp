@@ -18,43 +18,33 @@ struct Frame {
   }
 };
 
-// Frames of the two sides: i's, and j's (its periodic image, or the wall's).
-void frames(const WorldState& s, const Contact& ct, Frame& fi, Frame& fj) {
-  const Disks& d = s.disks;
-  fi = Frame{d.x[ct.i], d.y[ct.i], std::cos(d.theta[ct.i]), std::sin(d.theta[ct.i])};
-  if (ct.j == kBottomWall) {
-    fj = Frame{s.bottom.x_shift, s.bottom.y, 1.0, 0.0};
-  } else if (ct.j == kTopWall) {
-    fj = Frame{s.top.x_shift, s.top.y, 1.0, 0.0};
-  } else {
-    fj = Frame{d.x[ct.j] + ct.shift * s.width, d.y[ct.j], std::cos(d.theta[ct.j]),
-               std::sin(d.theta[ct.j])};
-  }
-}
-
-// The same frames at the start of the step: the positions less what
-// update_positions() added (dt times the velocity each body moved with).
-void frames_before_step(const WorldState& s, const Contact& ct, Frame& fi, Frame& fj) {
+// Frames of the two sides: i's, and j's (its periodic image, or the wall's),
+// `back` seconds before now: the positions less `back` times the velocity
+// each body moved with in update_positions() (back = dt: the frames at the
+// start of the step; 0: the present ones, velocities not read).
+void frames(const WorldState& s, const Contact& ct, Frame& fi, Frame& fj, double back = 0.0) {
   const Disks& d = s.disks;
   const std::size_t n = d.size();
-  const double dt = s.solver.dt;
-  auto moved = [&](std::int32_t k) -> const SolverBody* {
-    const std::uint8_t f = d.flags[k];
-    if (f & kFixed) return nullptr;
-    return (f & kOnBottomWall) ? &d.solver[n] : (f & kOnTopWall) ? &d.solver[n + 1] : &d.solver[k];
-  };
   auto disk_frame = [&](std::int32_t k, double x_shift) {
-    const SolverBody* b = moved(k);
-    const double vx = b ? b->vx : 0.0, vy = b ? b->vy : 0.0, w = b ? b->w : 0.0;
-    const double th = d.theta[k] - dt * w;
-    return Frame{d.x[k] - dt * vx + x_shift, d.y[k] - dt * vy, std::cos(th), std::sin(th)};
+    double x = d.x[k], y = d.y[k], th = d.theta[k];
+    const std::uint8_t f = d.flags[k];
+    if (back != 0.0 && !(f & kFixed)) {
+      const SolverBody& b = (f & kOnBottomWall) ? d.solver[n] : (f & kOnTopWall) ? d.solver[n + 1] : d.solver[k];
+      x -= back * b.vx;
+      y -= back * b.vy;
+      th -= back * b.w;
+    }
+    return Frame{x + x_shift, y, std::cos(th), std::sin(th)};
   };
   fi = disk_frame(ct.i, 0.0);
   if (ct.j == kBottomWall) {
-    fj = Frame{s.bottom.x_shift, s.bottom.y, 1.0, 0.0};
+    fj = Frame{s.bottom.x_shift, s.bottom.y, 1.0, 0.0};  // the bottom wall never moves
   } else if (ct.j == kTopWall) {
-    const SolverBody& top = d.solver[n + 1];
-    fj = Frame{s.top.x_shift - dt * top.vx, s.top.y - dt * top.vy, 1.0, 0.0};
+    fj = Frame{s.top.x_shift, s.top.y, 1.0, 0.0};
+    if (back != 0.0) {
+      fj.ox -= back * d.solver[n + 1].vx;
+      fj.oy -= back * d.solver[n + 1].vy;
+    }
   } else {
     fj = disk_frame(ct.j, ct.shift * s.width);
   }
@@ -114,7 +104,7 @@ void shift_zone_if_stuck(const WorldState& s, Contact& c, const Constraint& con,
   if (!bond_sticks(c, con, laws)) return;
   Frame fi, fj, fi0, fj0;
   frames(s, c, fi, fj);
-  frames_before_step(s, c, fi0, fj0);
+  frames(s, c, fi0, fj0, s.solver.dt);
   const Vec2 now = point_in_anchor(c, fi, fj), before = point_in_anchor(c, fi0, fj0);
   // The shift is small (creep, ~1e-10 m a step): kept apart from ref_a (~r),
   // where single precision could not hold it.

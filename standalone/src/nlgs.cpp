@@ -550,25 +550,32 @@ Residual check_parts(const std::vector<Contact>& contacts, const std::vector<Con
   return finish_check(all);
 }
 
+namespace {
+// Which thresholds a bonded contact's step impulses sit at (within a relative
+// 1e-9): the tension f_a, the sliding and the rolling bound (a bond without
+// rolling resistance is always at the rolling one).
+struct AtThreshold {
+  bool open, slide, roll;
+};
+AtThreshold at_threshold(const Contact& ct, const Derived& d) {
+  const double* P = ct.impulse;
+  const double S = P[0] + d.fa;
+  const double eps = 1e-9;
+  return {S <= eps * (d.fa + std::abs(P[0])), std::abs(P[1]) >= (1.0 - eps) * d.mu * S,
+          d.mur <= 0.0 || std::abs(P[2]) >= (1.0 - eps) * d.mur * S};
+}
+}  // namespace
+
 bool opened_at_full_tension(const Contact& ct, const Constraint& c, const SolveLaws& L) {
   if (c.a < 0 || !ct.bonded) return false;
-  const double fa = derive(ct, c, L).fa;
-  const double S = ct.impulse[0] + fa;
-  const double eps = 1e-9;
-  return S <= eps * (fa + std::abs(ct.impulse[0]));
+  return at_threshold(ct, derive(ct, c, L)).open;
 }
 
 bool bond_sticks(const Contact& ct, const Constraint& c, const SolveLaws& L) {
   if (!ct.bonded) return false;
   if (c.a < 0) return true;  // outside the solve: nothing moves the two sides apart
-  const Derived d = derive(ct, c, L);
-  const double* P = ct.impulse;
-  const double S = P[0] + d.fa;
-  const double eps = 1e-9;
-  const bool open = S <= eps * (d.fa + std::abs(P[0]));
-  const bool slide = std::abs(P[1]) >= (1.0 - eps) * d.mu * S;
-  const bool roll = d.mur <= 0.0 || std::abs(P[2]) >= (1.0 - eps) * d.mur * S;
-  return !open && !slide && !roll;
+  const AtThreshold at = at_threshold(ct, derive(ct, c, L));
+  return !at.open && !at.slide && !at.roll;
 }
 
 void store(const std::vector<Constraint>& cs, WorldState& s) {
@@ -587,12 +594,9 @@ void store(const std::vector<Constraint>& cs, WorldState& s) {
     // the component sat at its threshold (plastic motion: the bond keeps it).
     const Derived d = derive(ct, c, L);
     const LocalVelocity u = local_velocity(c, d, bodies[c.a], bodies[c.b]);
-    const double* P = ct.impulse;
-    const double S = P[0] + d.fa;
-    const double eps = 1e-9;
-    const bool open = S <= eps * (d.fa + std::abs(P[0]));
-    const bool slide = open || std::abs(P[1]) >= (1.0 - eps) * d.mu * S;
-    const bool roll = open || d.mur <= 0.0 || std::abs(P[2]) >= (1.0 - eps) * d.mur * S;
+    const AtThreshold at = at_threshold(ct, d);
+    const bool slide = at.open || at.slide;
+    const bool roll = at.open || at.roll;
     ct.creep_t = slide ? 0.0f : static_cast<float>(dt * u.ut);
     ct.creep_r = roll ? 0.0f : static_cast<float>(dt * u.wr);
     // gap0: re-read after the positions move (bonds stage) when open: see

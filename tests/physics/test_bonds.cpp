@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "bonds.hpp"
 #include "helpers.hpp"
@@ -59,38 +60,38 @@ TEST(Bonds, TensionBelowThresholdHolds) {
 TEST(Bonds, TensionAboveThresholdOpensAndBreaksAfterOmega) {
   // The same step with either rupture measure: opening at f_a is plastic.
   for (BondRupture mode : {BondRupture::Displacement, BondRupture::Plastic}) {
-  SCOPED_TRACE(mode == BondRupture::Plastic ? "plastic" : "displacement");
-  DiskDef b;
-  WorldDef def = bonded_pair(false, b);
-  def.kinetics.rupture = mode;
-  const double l = 0.01, fa = 0.1 * l * 30e3, dt = def.solver.dt;
-  b.fx = 1.5 * fa;
-  def.disks.push_back(b);
-  World world(def);
-  const double m = disk_mass(def.density, 0.005);
-  const double a_bonded = (1.5 * fa - fa) / m;
-  // Implicit Euler: after k steps x_k = a dt^2 k (k+1) / 2; the bond breaks
-  // at the first step where x_k > Omega l.
-  const double omega_l = 0.005 * l;
-  int k_break = 1;
-  while (a_bonded * dt * dt * k_break * (k_break + 1) / 2 <= omega_l) ++k_break;
-  for (int k = 1; k < k_break; ++k) {
+    SCOPED_TRACE(mode == BondRupture::Plastic ? "plastic" : "displacement");
+    DiskDef b;
+    WorldDef def = bonded_pair(false, b);
+    def.kinetics.rupture = mode;
+    const double l = 0.01, fa = 0.1 * l * 30e3, dt = def.solver.dt;
+    b.fx = 1.5 * fa;
+    def.disks.push_back(b);
+    World world(def);
+    const double m = disk_mass(def.density, 0.005);
+    const double a_bonded = (1.5 * fa - fa) / m;
+    // Implicit Euler: after k steps x_k = a dt^2 k (k+1) / 2; the bond breaks
+    // at the first step where x_k > Omega l.
+    const double omega_l = 0.005 * l;
+    int k_break = 1;
+    while (a_bonded * dt * dt * k_break * (k_break + 1) / 2 <= omega_l) ++k_break;
+    for (int k = 1; k < k_break; ++k) {
+      world.step();
+      const auto cs = world.contacts();
+      const ContactView* c = find_contact(cs, 0, 1);
+      ASSERT_NE(c, nullptr) << "step " << k;
+      ASSERT_TRUE(c->bonded) << "step " << k;
+      EXPECT_NEAR(c->fn, -fa, 1e-9 * fa) << "full tension while opening";
+      EXPECT_NEAR(world.disks()[1].vx, k * dt * a_bonded, 1e-12);
+    }
+    const StepReport rep = world.step();
+    EXPECT_EQ(rep.bonds_broken, 1) << "breaks at step " << k_break;
+    EXPECT_EQ(world.state().counters.bonds_broken, 1);
+    // Broken for good: no tension any more, free flight at F/m.
+    const double v0 = world.disks()[1].vx;
     world.step();
-    const auto cs = world.contacts();
-    const ContactView* c = find_contact(cs, 0, 1);
-    ASSERT_NE(c, nullptr) << "step " << k;
-    ASSERT_TRUE(c->bonded) << "step " << k;
-    EXPECT_NEAR(c->fn, -fa, 1e-9 * fa) << "full tension while opening";
-    EXPECT_NEAR(world.disks()[1].vx, k * dt * a_bonded, 1e-12);
-  }
-  const StepReport rep = world.step();
-  EXPECT_EQ(rep.bonds_broken, 1) << "breaks at step " << k_break;
-  EXPECT_EQ(world.state().counters.bonds_broken, 1);
-  // Broken for good: no tension any more, free flight at F/m.
-  const double v0 = world.disks()[1].vx;
-  world.step();
-  EXPECT_NEAR(world.disks()[1].vx - v0, dt * 1.5 * fa / m, 1e-12);
-  for (const ContactView& c : world.contacts()) EXPECT_FALSE(c.bonded);
+    EXPECT_NEAR(world.disks()[1].vx - v0, dt * 1.5 * fa / m, 1e-12);
+    for (const ContactView& c : world.contacts()) EXPECT_FALSE(c.bonded);
   }
 }
 
