@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from results_io import Study, mean_std, write_csv  # noqa: E402
+from results_io import Study, _num, mean_std, write_csv  # noqa: E402
 
 nan = math.nan
 
@@ -141,7 +141,14 @@ def incremental_band(st: Study, name: str) -> tuple[float, float, int]:
     """Band thickness (<d>) of the displacement increments between successive profiles of the steady part
     (gamma >= the summary's steady_gamma_from), by cemcd's 10-90 % rule: the band where the sample shears
     now, where the final profile (cemcd's band_thickness_d) also counts the places a band has been.
-    Mean, std and number of increments."""
+    Mean, std and number of increments. A run whose profile.csv this checkout lacks: the values the previous
+    drawing of Fig. 16 wrote for it (its count is not kept: 0)."""
+    if not st.has_file(name, "profile.csv"):
+        row = st.figure_rows("fig16_band_thickness", name)
+        if row and st.done(name):
+            st.carried.add(name)
+            r = row[0]
+            return _num(r["band_thickness_incremental_d"]), _num(r["band_thickness_incremental_std_d"]), 0
     prof = st.profiles(name)
     g_from = st.value(name, "shear", "steady_gamma_from")
     d = st.value(name, "shear", "band_thickness") / st.value(name, "shear", "band_thickness_d")
@@ -174,6 +181,23 @@ def data_fig16(st: Study):
     return ["run", "material", "sigma_star", "band_thickness_d", "inertia_number", "band_void_ratio",
             "steady_ratio", "steady_p_star", "steady_q_star", "peak_q_star", "void_ratio_end",
             "void_ratio_confined", "band_thickness_incremental_d", "band_thickness_incremental_std_d"], rows
+
+
+def steady_rupture_pairs(st: Study) -> list[tuple[str, str]]:
+    """(run with the SPEC's rupture measure, the steady shear of the same sigma* with the studies' measure):
+    the pairs of the comparison; the second may not be done yet."""
+    out = []
+    for v in st.names("steady_rupture"):
+        if st.done(v):
+            same = [n for n in st.names("steady", material="cem") if _sig(st, n) == _sig(st, v)]
+            out.append((v, same[0] if same else ""))
+    return out
+
+
+def data_steady_rupture(st: Study):
+    names = [n for pair in steady_rupture_pairs(st) for n in pair if n and st.done(n)]
+    header, rows = _shear_curves(st, names)
+    return header + ["rupture"], [r + [st.meta(r[0]).get("rupture", "plastic")] for r in rows]
 
 
 def data_fig19(st: Study):
@@ -456,6 +480,27 @@ def fig17_18(st, figdir):
         _save(fig, figdir / f"{name}.png")
 
 
+def steady_rupture(st, figdir):
+    """The steady shear at the same sigma* with both rupture measures (paper scale: sigma* = 0.02)."""
+    h, rows = data_steady_rupture(st)
+    if not rows:
+        return
+    write_csv(figdir / "steady_rupture_measures.csv", h, rows)
+    fig, axs = plt.subplots(1, 3, figsize=(12, 3.8))
+    for n, r in _by_run(rows).items():
+        ls = "-" if r[0][-1] == "plastic" else "--"
+        lab = f"sigma* = {r[0][1]:g}, rupture = {r[0][-1]}"
+        g = _col(r, h, "gamma")
+        for ax, col in zip(axs, ("q_star", "void_ratio", "band_kappa")):
+            ax.plot(g, _col(r, h, col), ls, lw=0.8, label=lab)
+    for ax, yl in zip(axs, ("q*", "void ratio", "kappa in the band")):
+        ax.set_xlabel("gamma")
+        ax.set_ylabel(yl)
+    axs[0].legend(fontsize=7)
+    fig.suptitle("Steady shear with the two rupture measures (contact.rupture)")
+    _save(fig, figdir / "steady_rupture_measures.png")
+
+
 def fig19(st, figdir):
     h, rows = data_fig19(st)
     write_csv(figdir / "fig19_compactness.csv", h, rows)
@@ -508,7 +553,8 @@ def convergence_yield(st, figdir):
     _convergence(st, figdir, "conv_yield", "convergence_yield", "yield tests' dt")
 
 
-FIGURES = [fig08, fig10, fig11, fig12, fig13_14, fig15, fig16, fig17_18, fig19, convergence, convergence_yield]
+FIGURES = [fig08, fig10, fig11, fig12, fig13_14, fig15, fig16, fig17_18, steady_rupture, fig19, convergence,
+           convergence_yield]
 
 
 def make_all(out) -> Path:

@@ -209,6 +209,9 @@ def section_fig13_18(st, R, L):
     L.append(f"- paper: {R.quote('steady_peak_then_residual_undamaged')}; damaged by confinement above "
              f"sigma* in {R.value('steady_confinement_damage_threshold')} (no peak); contraction towards the steady "
              "state; larger steady volume at lower sigma*.")
+    if not cem and plots.steady_rupture_pairs(st):
+        L.append("- no cemented steady shear with the studies' rupture measure has finished here; the one with the "
+                 "SPEC's measure is in the section \"Steady shear with the two rupture measures\" below.")
     if cem:
         L.append("")
         L.append("| sigma* | peak q* | steady q* | steady p* | steady q*/p* | e confined | e end | band H/<d> | band e | I |")
@@ -318,6 +321,35 @@ def section_fig13_18(st, R, L):
         L.append("- here kappa in the band (first row -> end): " +
                  ", ".join(f"sigma* {a:g}: {f(b)} -> {f(c)}" for a, b, c in ends) + ".")
         _verdict(L, all(c < 0.1 for _, _, c in ends), "kappa in the band below 0.1 at the end.")
+
+
+def section_steady_rupture(st, R, L):
+    """The steady shear with the SPEC's rupture measure beside the studies' (only where the scale has one)."""
+    pairs = plots.steady_rupture_pairs(st)
+    if not pairs:
+        return
+    _fig(L, "steady_rupture_measures", "Steady shear with the two rupture measures (contact.rupture)")
+    L.append("- not in the paper: the SPEC's measure (`displacement`) counts towards the rupture criterion every "
+             "motion of a bonded pair, the NLGS creep of a sticking bond included; the studies' steady shears use "
+             "`plastic`, which counts the steps at a threshold only (README, \"The studies\"; converged in dt and "
+             "tol at 400 disks: results/conv-long/).")
+    L.append("")
+    L.append("| run | rupture | gamma | peak q* | steady q* | steady q*/p* | e end | kappa end | band kappa | "
+             "band H/<d> | bonds formed / broken (run) |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    for v, same in pairs:
+        for n in (v, same):
+            if not n:
+                continue
+            if not st.done(n):
+                L.append(f"| {n} | {st.meta(n).get('rupture', 'plastic')} | not run yet | | | | | | | | |")
+                continue
+            g = lambda k: st.value(n, "shear", k)  # noqa: E731
+            count = lambda k: (st.summary(n).get(k) or {}).get("value", nan)  # noqa: E731
+            L.append(f"| {n} | {st.meta(n).get('rupture', 'plastic')} | {f(g('gamma'))} | {f(g('peak_q_star'))} | "
+                     f"{f(g('steady_q_star'))} | {f(g('steady_ratio'))} | {f(g('void_ratio'))} | {f(g('kappa'))} | "
+                     f"{f(g('band_kappa'))} | {f(g('band_thickness_d'))} | "
+                     f"{f(count('bonds_formed'), 6)} / {f(count('bonds_broken'), 6)} |")
 
 
 def section_fig19(st, R, L):
@@ -526,11 +558,17 @@ def write_report(out) -> Path:
         if stale:
             L.append(f"Not counted and not shown: {len(stale)} runs whose results are of an earlier case (their case "
                      f"changed since; the same command re-runs them): {', '.join(stale)}.")
-    for sec in (section_fig08, section_fig10, section_fig11_12, section_fig13_18, section_fig19, section_convergence):
+    at = len(L)
+    for sec in (section_fig08, section_fig10, section_fig11_12, section_fig13_18, section_steady_rupture, section_fig19,
+                section_convergence):
         try:
             sec(st, R, L)
         except Exception as e:  # a section whose data is missing must not stop the report
             L.append(f"- (section not written: {type(e).__name__}: {e})")
+    if st.carried:  # known only once the sections have read them
+        L[at:at] = ["", f"Curves of {len(st.carried)} runs whose series.csv / profile.csv this checkout lacks "
+                        "(git keeps their summaries only) are those the previous drawing kept in `figures/` "
+                        f"(results_io.py): {', '.join(sorted(st.carried))}."]
     section_timings(st, L)
     path = Path(out) / "report.md"
     path.write_text("\n".join(L) + "\n")

@@ -1,6 +1,13 @@
 """Reading a study's results: OUT/study.json (the runs and their metadata),
 OUT/runs/NAME/{summary.json, series.csv, profile.csv}. Used by plots.py and
-report.py; stdlib + numpy."""
+report.py; stdlib + numpy.
+
+A checkout holds of a run only what git holds: its summary.json, not its
+series.csv or profile.csv (hundreds of MB at the paper's scale). So that a
+redraw there keeps the curves the figures had, a done run without them is
+read from the rows the previous drawing wrote for it in OUT/figures/ (the
+CSV beside each figure, snapshotted when the Study is opened, before a redraw
+overwrites it); `carried` lists the runs read that way."""
 from __future__ import annotations
 
 import csv
@@ -35,6 +42,38 @@ class Study:
         self._deps = {r["name"]: r.get("deps", []) for r in self.manifest["runs"]}
         timings = self.out / "timings.json"
         self.timings = json.loads(timings.read_text()) if timings.exists() else {}
+        # The figure CSVs as they are now (see the module's doc): raw text, parsed when first needed.
+        self._figure_text = {f: (self.out / "figures" / f"{f}.csv").read_text()
+                             for f in CARRIED_FIGURES if (self.out / "figures" / f"{f}.csv").exists()}
+        self._figure_rows: dict = {}
+        self.carried: set[str] = set()
+
+    # --- rows of the previous drawing (runs whose series.csv / profile.csv this checkout lacks) ---
+    def figure_rows(self, figure: str, name: str) -> list[dict]:
+        """The rows of run `name` in OUT/figures/`figure`.csv as it was when the Study was opened."""
+        if figure not in self._figure_rows:
+            by_run: dict = {}
+            text = self._figure_text.get(figure)
+            if text:
+                for r in csv.DictReader(text.splitlines()):
+                    by_run.setdefault(r["run"], []).append(r)
+            self._figure_rows[figure] = by_run
+        return self._figure_rows[figure].get(name, [])
+
+    def _carried_columns(self, figures, name: str) -> dict:
+        """Columns (float arrays) of the first of `figures` that has rows of a done run `name`."""
+        if not self.done(name):
+            return {}
+        for fig in figures:
+            rows = self.figure_rows(fig, name)
+            if rows:
+                self.carried.add(name)
+                return {k: np.array([_num(r[k]) for r in rows]) for k in rows[0]
+                        if k not in ("run", "material", "rupture")}
+        return {}
+
+    def has_file(self, name: str, file: str) -> bool:
+        return (self.out / "runs" / name / file).exists()
 
     # --- the runs ---
     def names(self, study: str, **meta) -> list[str]:
@@ -110,7 +149,10 @@ class Study:
                     if k == "stage":
                         cols[k] = [r[k] for r in rows]
                     else:
-                        cols[k] = np.array([float(r[k]) if r[k] not in ("", None) else math.nan for r in rows])
+                        cols[k] = np.array([_num(r[k]) for r in rows])
+        elif stage_kind in (None, "shear"):
+            # The figures keep the shear rows only (of the yield and steady tests).
+            cols = self._carried_columns(SHEAR_CURVE_FIGURES, name)
         self._series[key] = cols
         return cols
 
@@ -126,7 +168,13 @@ class Study:
                 rows = list(csv.DictReader(f))
             for g in sorted({float(r["gamma"]) for r in rows}):
                 sel = [r for r in rows if float(r["gamma"]) == g]
-                out[g] = {k: np.array([float(r[k]) if r[k] != "" else math.nan for r in sel]) for k in sel[0].keys()}
+                out[g] = {k: np.array([_num(r[k]) for r in sel]) for k in sel[0].keys()}
+        else:
+            # Fig. 15 keeps the last profile only.
+            last = self._carried_columns(["fig15_profiles"], name)
+            if last:
+                last["layer"] = np.arange(len(last["gamma"]), dtype=float)
+                out[float(last["gamma"][-1])] = last
         self._profiles[name] = out
         return out
 
@@ -141,6 +189,18 @@ class Study:
     def wall_s(self, name: str) -> float:
         t = self.timings.get(name)
         return float(t["wall_s"]) if isinstance(t, dict) else math.nan
+
+
+# The figure CSVs a run's curves can be read back from (plots.py writes them): the shear rows of the yield
+# tests (Fig. 11), of the steady shears (Fig. 13) and of the rupture-measure comparison, the last profile
+# (Fig. 15), and the band thickness of the displacement increments (Fig. 16), which needs every profile.
+SHEAR_CURVE_FIGURES = ["fig11_yield_tests", "fig13_steady_state", "steady_rupture_measures"]
+CARRIED_FIGURES = SHEAR_CURVE_FIGURES + ["fig15_profiles", "fig16_band_thickness"]
+
+
+def _num(x) -> float:
+    """A CSV cell as a number (empty: nan)."""
+    return float(x) if x not in ("", None) else math.nan
 
 
 def write_csv(path: Path, header: list[str], rows: list) -> None:

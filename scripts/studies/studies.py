@@ -108,6 +108,9 @@ SCALES = {
         # A shear to gamma 2.5 takes ~90,000 steps at ~0.15 s: a checkpoint every 2,000 (~5 min, 2.3 MB) loses
         # little to a stop (the default 20,000 would lose up to an hour).
         "steady_checkpoint_every": 2000,
+        # The cemented steady shears at these sigma* also with the SPEC's rupture measure ("displacement"):
+        # the one at 0.02 ran with it to gamma 2.5 before the studies' shears took "plastic" (session 10).
+        "steady_spec_rupture_sigma": [0.02],
         "surface": {0.1: [-0.1, 0.0, 0.1, 0.3], 1.0: [-0.1, 0.0, 0.3, 1.0]},
         # As the small scale. The convergence study (results/small/report.md) finds that dt = 0.004 and
         # 0.001 <d> / v_wall move peak q* and the void ratio by more than the seed scatter of 3 seeds at 0.002
@@ -291,6 +294,12 @@ def build_runs(scale: str) -> list[Run]:
                               contact=STEADY_CONTACT if mat == "cem" else None)
             runs.append(Run(name, "steady", case, [ref[mat]],
                             {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))
+    # The same cemented shear with the SPEC's rupture measure: beside the steady shears, not among them.
+    for s in P.get("steady_spec_rupture_sigma", []):
+        stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
+        case = _from_case(ref["cem"], "cem", stages, TEST_SOLVER, P.get("steady_checkpoint_every", 20000))
+        runs.append(Run(f"steady_cem_s{fmt_sigma(s)}_displacement", "steady_rupture", case, [ref["cem"]],
+                        {"material": "cem", "sigma_star": s, "densify_sigma": 0.01, "rupture": "displacement"}))
 
     # (e) Fig. 19: yield surfaces of denser samples (0.01: the yield tests above).
     for dens, sigmas in P["surface"].items():
@@ -335,12 +344,13 @@ def _priority(r: Run) -> int:
     shears last."""
     if r.study == "samples":
         return 0 if (r.meta.get("kind") == "aggregate" or r.meta.get("sigma_star") == 0.01) else 4
-    return {"k0": 1, "yield": 2, "surface": 5, "conv_sample": 6, "conv": 7, "conv_yield": 7, "steady": 8}.get(r.study, 9)
+    return {"k0": 1, "yield": 2, "surface": 5, "conv_sample": 6, "conv": 7, "conv_yield": 7, "steady": 8,
+            "steady_rupture": 9}.get(r.study, 9)
 
 
 STUDY_OF_ONLY = {
     # --only NAME selects these studies (and what they start from).
-    "samples": {"samples"}, "k0": {"k0"}, "yield": {"yield"}, "steady": {"steady"},
+    "samples": {"samples"}, "k0": {"k0"}, "yield": {"yield"}, "steady": {"steady", "steady_rupture"},
     "surface": {"surface"}, "conv": {"conv", "conv_yield", "conv_sample"},
 }
 

@@ -71,11 +71,16 @@ def test_cases_are_valid_toml_with_known_structure(scale, tmp_path):
         # in dt and tol, results/conv-long/), the SPEC's (no key) for every other run.
         plastic = r.study == "conv" or (r.study == "steady" and r.meta.get("material") == "cem")
         assert case.get("contact", {}).get("rupture") == ("plastic" if plastic else None), r.name
+        if r.study == "steady_rupture":  # the SPEC's measure beside a steady shear: the same case otherwise
+            same = tomllib.loads((tmp_path / "cases" / f"{r.name.removesuffix('_displacement')}.toml").read_text())
+            same.pop("contact")
+            assert case == same and r.meta["rupture"] == "displacement", r.name
     # Dependency order: every source is scheduled before (sorted by priority) or is a sample run.
     man = json.loads((tmp_path / "study.json").read_text())
     assert {r["name"] for r in man["runs"]} == set(names)
     assert studies.select(runs, ["steady"]) and all(
-        r.study in ("steady", "samples") for r in studies.select(runs, ["steady"]))
+        r.study in ("steady", "steady_rupture", "samples") for r in studies.select(runs, ["steady"]))
+    assert (scale == "paper") == any(r.study == "steady_rupture" for r in runs)
 
 
 @needs_cemcd
@@ -111,10 +116,10 @@ def test_cemcd_accepts_generated_cases(tmp_path):
     assert r.returncode == 2 and "sample.from" in r.stderr
 
 
-def _fake_study(out: Path):
-    """A synthetic study: every run of the small scale 'finished' with made-up numbers."""
-    runs = studies.build_runs("small")
-    studies.write_cases(runs, out, "small")
+def _fake_study(out: Path, scale: str = "small"):
+    """A synthetic study: every run of the scale 'finished' with made-up numbers."""
+    runs = studies.build_runs(scale)
+    studies.write_cases(runs, out, scale)
     header = ("step,time,stage,gamma,p_star,q_star,eps_p,eps_q,void_ratio,y_wall,kappa,band_void_ratio,band_kappa,"
               "band_thickness_d,inertia_number")
     timings = {}
@@ -228,3 +233,75 @@ def test_a_run_of_an_earlier_case_is_not_done(tmp_path):
     assert Study(tmp_path).done("a") and not Study(tmp_path).stale("a")
     case.write_text("[sample]\nn = 5\n")
     assert Study(tmp_path).stale("a") and not Study(tmp_path).done("a")
+
+
+def test_a_redraw_without_series_keeps_the_curves_the_figures_had(tmp_path):
+    # A checkout holds of a run its summary.json only: a redraw there must keep the curves (Figs. 11, 13-18) and
+    # the incremental band (Fig. 16) the previous drawing had, read back from the figures' CSVs, and say so.
+    _fake_study(tmp_path)
+    figdir = plots.make_all(tmp_path)
+    report.write_report(tmp_path)
+    names = ("fig11_yield_tests", "fig13_steady_state", "fig14_stress_paths", "fig15_profiles",
+             "fig16_band_thickness", "fig17_band_void_ratio", "fig18_kappa")
+    before = {n: (figdir / f"{n}.csv").read_text() for n in names}
+    gone = ("yield_s0.02", "steady_cem_s0.02")
+    for n in gone:
+        (tmp_path / "runs" / n / "series.csv").unlink()
+        (tmp_path / "runs" / n / "profile.csv").unlink()
+    # The incremental band of the steady run as drawn with its profiles (the fake has one profile: nan, so
+    # plant a number to see it carried).
+    f16 = (figdir / "fig16_band_thickness.csv").read_text().splitlines()
+    h = f16[0].split(",")
+    for i, line in enumerate(f16):
+        c = line.split(",")
+        if c[0] == "steady_cem_s0.02":
+            c[h.index("band_thickness_incremental_d")], c[h.index("band_thickness_incremental_std_d")] = "12.5", "1.5"
+            f16[i] = ",".join(c)
+    (figdir / "fig16_band_thickness.csv").write_text("\n".join(f16) + "\n")
+    before["fig16_band_thickness"] = (figdir / "fig16_band_thickness.csv").read_text()
+    plots.make_all(tmp_path)
+    for n in names:
+        old = [r for r in before[n].splitlines() if r.split(",")[0] in gone]
+        new = [r for r in (figdir / f"{n}.csv").read_text().splitlines() if r.split(",")[0] in gone]
+        assert old and len(new) == len(old), n
+        for a, b in zip(old, new):  # same numbers (the CSV writer may print them differently)
+            fa, fb = a.split(","), b.split(",")
+            assert fa[0] == fb[0] and len(fa) == len(fb), n
+            for x, y in zip(fa[1:], fb[1:]):
+                try:
+                    assert float(x) == pytest.approx(float(y), rel=1e-12, nan_ok=True), n
+                except ValueError:
+                    assert x == y, n
+    text = report.write_report(tmp_path).read_text()
+    assert "previous drawing kept in `figures/`" in text and "steady_cem_s0.02" in text and "yield_s0.02" in text
+    # A run without series and without rows in the figures has no curve (nothing invented).
+    st = Study(tmp_path)
+    (tmp_path / "runs" / "yield_s0.05" / "series.csv").unlink()
+    for n in names:
+        (figdir / f"{n}.csv").write_text("run\n")
+    assert Study(tmp_path).series("yield_s0.05", "shear") == {}
+    assert st.series("yield_s0.02", "shear")["q_star"].size == 20
+
+
+def test_the_spec_rupture_measure_beside_the_steady_shear(tmp_path):
+    # Paper scale: the steady shear at sigma* 0.02 also with the SPEC's measure, in its own figure and table,
+    # not among the steady shears (Figs. 13-18 and their verdicts are of the studies' measure only).
+    _fake_study(tmp_path, "paper")
+    figdir = plots.make_all(tmp_path)
+    rows = (figdir / "steady_rupture_measures.csv").read_text().splitlines()
+    assert rows[0].endswith(",rupture")
+    assert {r.split(",")[0] for r in rows[1:]} == {"steady_cem_s0.02", "steady_cem_s0.02_displacement"}
+    assert all(r.split(",")[0] != "steady_cem_s0.02_displacement"
+               for r in (figdir / "fig13_steady_state.csv").read_text().splitlines())
+    text = report.write_report(tmp_path).read_text()
+    table = text.split("## Steady shear with the two rupture measures")[1].split("##")[0]
+    assert "| steady_cem_s0.02_displacement | displacement |" in table and "| steady_cem_s0.02 | plastic |" in table
+    # Not at the small scale.
+    assert "two rupture measures" not in report.write_report(_small(tmp_path)).read_text()
+
+
+def _small(tmp_path):
+    out = tmp_path / "small"
+    _fake_study(out)
+    plots.make_all(out)
+    return out
