@@ -87,8 +87,9 @@ class Study:
 
     def stale(self, name: str) -> bool:
         """Results of another case or sample: the fingerprint stamped when the run finished differs from its
-        case's now (a case changed and the run not yet re-run). A clone has no stamps: its summaries are taken
-        as they are (the committed ones are those of the committed cases)."""
+        case's now (a case changed and the run not yet re-run). git holds the stamps beside the summaries, so a
+        clone tells them too; a run without a stamp (none is committed without one since session 11) is taken
+        as it is."""
         stamp = self.out / "runs" / name / "study.fingerprint"
         if not stamp.exists() or not (self.out / "cases" / f"{name}.toml").exists():
             return False
