@@ -329,6 +329,10 @@ def section_steady_rupture(st, R, L):
     if not pairs:
         return
     _fig(L, "steady_rupture_measures", "Steady shear with the two rupture measures (contact.rupture)")
+    drawn = {r[0] for r in plots.data_steady_rupture(st)[1]}
+    lost = [n for pair in pairs for n in pair if n and st.done(n) and n not in drawn]
+    if lost:
+        L.append(f"- no curve of {', '.join(lost)}: its series.csv is not in this checkout.")
     L.append("- not in the paper: the SPEC's measure (`displacement`) counts towards the rupture criterion every "
              "motion of a bonded pair, the NLGS creep of a sticking bond included; the studies' steady shears use "
              "`plastic`, which counts the steps at a threshold only (README, \"The studies\"; converged in dt and "
