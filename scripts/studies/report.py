@@ -197,6 +197,13 @@ def section_fig11_12(st, R, L):
         c = np.polyfit(p, q, 2)
         _verdict(L, c[0] < 0, f"yield surface concave down: quadratic fit q* = {f(c[0])} p*^2 + {f(c[1])} p* + "
                               f"{f(c[2])} (negative curvature = concave down).")
+        if late:  # the same fit through the early maxima where the largest q* comes late (not a verdict)
+            early = {r[0]: (pe, qe) for r, qe, pe, _ in late}
+            pe, qe = np.array(sorted(early.get(r[0], (r[5], r[6])) for r in rows if not math.isnan(r[5]))).T
+            ce = np.polyfit(pe, qe, 2)
+            L.append(f"- the same fit through the early maximum at sigma* " +
+                     ", ".join(f"{r[1]:g}" for r, *_ in late) + f": q* = {f(ce[0])} p*^2 + {f(ce[1])} p* + {f(ce[2])} "
+                     f"({'concave down' if ce[0] < 0 else 'not concave down'}).")
     M = plots.coulomb_slope(st)
     L.append(f"- cohesionless steady-state Coulomb line drawn: q*/p* = {f(M)} (from the cohesionless steady run(s)).")
 
