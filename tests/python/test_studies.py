@@ -305,3 +305,26 @@ def _small(tmp_path):
     _fake_study(out)
     plots.make_all(out)
     return out
+
+
+def test_yield_peak_dt_measure(tmp_path):
+    # scripts/studies/yield_peak_dt.py reads a run's shear rows: the largest q*, q* at the first row and at
+    # eps_q 1e-4 / 3e-4 (the first row at or beyond), the sweeps and the unconverged steps.
+    import yield_peak_dt
+    lines = ["step,stage,eps_q,q_star,iterations,converged", "0,confine,0,0.01,10,1"]
+    for k, (e, q, it, c) in enumerate([(3e-5, 0.08, 3000, 0), (6e-5, 0.07, 500, 1), (1.2e-4, 0.066, 40, 1),
+                                       (3.5e-4, 0.05, 20, 1)]):
+        lines.append(f"{k + 1},shear,{e},{q},{it},{c}")
+    (tmp_path / "series.csv").write_text("\n".join(lines) + "\n")
+    m = yield_peak_dt.measure(tmp_path)
+    assert m["peak_q_star"] == 0.08 and m["peak_eps_q"] == 3e-5 and m["first_row_q_star"] == 0.08
+    assert m["q_star_at_eps_q_1e-4"] == 0.066 and m["q_star_at_eps_q_3e-4"] == 0.05
+    assert m["max_sweeps"] == 3000 and m["unconverged_steps"] == 1 and m["shear_rows"] == 4
+    # The cases it writes: the small study's conv_yield case at the asked dt, from an absolute sample path.
+    small = tmp_path / "small"
+    (small / "cases").mkdir(parents=True)
+    studies.write_cases(studies.build_runs("small"), small, "small")
+    text = yield_peak_dt.case_text(small, 2, "0.000125")
+    case = tomllib.loads(text)
+    assert case["sample"]["from"] == str((small / "runs" / "conv_sample_seed2").resolve())
+    assert case["stage"][1]["step_fraction"] == 0.000125 and case["stage"][1]["gamma_max"] == 0.0005
