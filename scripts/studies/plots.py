@@ -259,6 +259,16 @@ def _by_run(rows):
     return out
 
 
+def _gamma_panels(fig, axs, ylabels, title, path: Path):
+    """Panels against gamma: their labels, the legend in the first, the title; saved."""
+    for ax, yl in zip(axs, ylabels):
+        ax.set_xlabel("gamma")
+        ax.set_ylabel(yl)
+    axs[0].legend(fontsize=7)
+    fig.suptitle(title)
+    _save(fig, path)
+
+
 def _save(fig, path: Path):
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -380,12 +390,7 @@ def fig13_14(st, figdir):
         axs[0].plot(g, _col(r, h, "q_star"), ls, color=c, lw=0.8, label=lab)
         axs[1].plot(g, _col(r, h, "p_star"), ls, color=c, lw=0.8)
         axs[2].plot(g, _col(r, h, "V_over_V0"), ls, color=c, lw=0.8)
-    for ax, yl in zip(axs, ("q*", "p*", "V/V0")):
-        ax.set_xlabel("gamma")
-        ax.set_ylabel(yl)
-    axs[0].legend(fontsize=7)
-    fig.suptitle("Fig. 13: steady-state tests")
-    _save(fig, figdir / "fig13_steady_state.png")
+    _gamma_panels(fig, axs, ("q*", "p*", "V/V0"), "Fig. 13: steady-state tests", figdir / "fig13_steady_state.png")
 
     fig, ax = plt.subplots(figsize=(5, 4.5))
     for n, r in runs.items():
@@ -493,12 +498,8 @@ def steady_rupture(st, figdir):
         g = _col(r, h, "gamma")
         for ax, col in zip(axs, ("q_star", "void_ratio", "band_kappa")):
             ax.plot(g, _col(r, h, col), ls, lw=0.8, label=lab)
-    for ax, yl in zip(axs, ("q*", "void ratio", "kappa in the band")):
-        ax.set_xlabel("gamma")
-        ax.set_ylabel(yl)
-    axs[0].legend(fontsize=7)
-    fig.suptitle("Steady shear with the two rupture measures (contact.rupture)")
-    _save(fig, figdir / "steady_rupture_measures.png")
+    _gamma_panels(fig, axs, ("q*", "void ratio", "kappa in the band"),
+                  "Steady shear with the two rupture measures (contact.rupture)", figdir / "steady_rupture_measures.png")
 
 
 def fig19(st, figdir):
