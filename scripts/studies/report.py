@@ -123,6 +123,19 @@ def section_fig10(st, R, L):
                  f"{f(res1)} for a line ({len(lo)} points).")
 
 
+# q* just after the yield peak, robust to dt where the peak is not (results/yield-peak/README.md).
+YIELD_ROBUST_EPS_Q = 1e-4
+
+
+def q_at_eps_q(st, name: str, eps_q: float) -> float:
+    """q* at the first shear row with eps_q >= `eps_q` (nan without a series or before it)."""
+    s = st.series(name, "shear")
+    if not s or not len(s.get("eps_q", [])):
+        return nan
+    k = np.nonzero(s["eps_q"] >= eps_q)[0]
+    return float(s["q_star"][k[0]]) if k.size else nan
+
+
 def section_fig11_12(st, R, L):
     _fig(L, "fig11_yield_tests", "Fig. 11: yield tests (q*, p*, eps_p against eps_q)")
     _fig(L, "fig12_yield_surface", "Fig. 12: stress paths, yield points, plastic strain vectors")
@@ -135,11 +148,15 @@ def section_fig11_12(st, R, L):
         L.append("- here: no yield test finished.")
         return
     L.append("")
-    L.append("| sigma* | p* confined | q* confined | p* at yield | q* at yield | eps_q at yield | d eps_p | d eps_q | psi (deg) |")
-    L.append("|---|---|---|---|---|---|---|---|---|")
+    L.append("| sigma* | p* confined | q* confined | p* at yield | q* at yield | eps_q at yield | d eps_p | d eps_q | psi (deg) "
+             f"| q* at eps_q = {YIELD_ROBUST_EPS_Q:g} |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|")
     for r in sorted(rows, key=lambda r: r[1]):
         L.append(f"| {r[1]:g} | {f(r[3])} | {f(r[4])} | {f(r[5])} | {f(r[6])} | {f(r[7])} | {f(r[8])} | {f(r[9])} | "
-                 f"{f(r[10])} |")
+                 f"{f(r[10])} | {f(nan if math.isnan(r[6]) else q_at_eps_q(st, r[0], YIELD_ROBUST_EPS_Q))} |")
+    L.append(f"- the yield point is the largest q*; on some samples it is a spike of the first shear steps whose height "
+             f"depends on dt (up to ~10 % below the value at 1/8 of the studies' dt), while q* from eps_q = "
+             f"{YIELD_ROBUST_EPS_Q:g} on moves by 0.2-4 % (results/yield-peak/): the last column.")
     # p* nearly constant during shear
     spreads = []
     for r in rows:

@@ -178,6 +178,10 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     # Fields as read: the band thickness of the fake steady run at sigma* 0.02.
     st = Study(tmp_path)
     assert st.value("steady_cem_s0.02", "shear", "band_thickness_d") == pytest.approx(8.6)
+    # q* just after the peak (the yield table's last column): the first row at or beyond that eps_q.
+    assert report.q_at_eps_q(st, "yield_s0.02", 0.1) == pytest.approx(0.1 * math.sin(0.1) + 0.02)
+    assert math.isnan(report.q_at_eps_q(st, "yield_s0.02", 5.0))
+    assert f"q* at eps_q = {report.YIELD_ROBUST_EPS_Q:g}" in text
     for study, metrics in plots.CONV_STUDIES.items():
         h, rows = plots.data_convergence(st, study)
         table = plots.convergence_table(rows)
