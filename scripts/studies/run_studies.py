@@ -95,6 +95,7 @@ class Runner:
         else:
             for stale in ("study.fingerprint", "summary.json"):  # results of another case or sample
                 (d / stale).unlink(missing_ok=True)
+            self.partial.pop(name, None)  # the time of an interrupted run of another case: not this run's
         d.mkdir(parents=True, exist_ok=True)
         (d / "study.started").write_text(self.fingerprint(name) + "\n")
         logf = open(self.out / "logs" / f"{name}.log", "a")

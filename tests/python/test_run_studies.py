@@ -81,3 +81,14 @@ def test_results_from_before_fingerprints(tmp_path):
     t = (out / "runs" / "src" / "summary.json").stat().st_mtime
     os.utime(out / "cases" / "src.toml", (t + 10, t + 10))
     assert run(tmp_path, fake, out, runs, deps) == ["src", "test"]
+
+
+def test_a_fresh_start_drops_the_time_of_an_earlier_case(tmp_path):
+    # The time of an interrupted run is added when it continues (--resume) and ends; a run started afresh
+    # (its case changed, no checkpoint of it) must not inherit it.
+    import json
+    fake, out, runs, deps = make_study(tmp_path)
+    (out / "timings.json").write_text(json.dumps({"_partial": {"other": {"wall_s": 1000.0, "cpu_s": 900.0}}}))
+    run(tmp_path, fake, out, runs, deps)
+    t = json.loads((out / "timings.json").read_text())
+    assert "other" not in t["_partial"] and t["other"]["cpu_s"] < 100 and not t["other"]["resumed"]
