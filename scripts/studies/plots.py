@@ -144,10 +144,9 @@ def incremental_band(st: Study, name: str) -> tuple[float, float, int]:
     Mean, std and number of increments. A run whose profile.csv this checkout lacks: the values the previous
     drawing of Fig. 16 wrote for it (its count is not kept: 0)."""
     if not st.has_file(name, "profile.csv"):
-        row = st.figure_rows("fig16_band_thickness", name)
-        if row and st.done(name):
-            st.carried.add(name)
-            r = row[0]
+        rows = st.carried_rows(["fig16_band_thickness"], name)
+        if rows:
+            r = rows[0]
             return _num(r["band_thickness_incremental_d"]), _num(r["band_thickness_incremental_std_d"]), 0
     prof = st.profiles(name)
     g_from = st.value(name, "shear", "steady_gamma_from")

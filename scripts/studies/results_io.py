@@ -60,17 +60,22 @@ class Study:
             self._figure_rows[figure] = by_run
         return self._figure_rows[figure].get(name, [])
 
-    def _carried_columns(self, figures, name: str) -> dict:
-        """Columns (float arrays) of the first of `figures` that has rows of a done run `name`."""
+    def carried_rows(self, figures, name: str) -> list[dict]:
+        """The rows of a done run `name` in the first of `figures` that has any (marked carried)."""
         if not self.done(name):
-            return {}
+            return []
         for fig in figures:
             rows = self.figure_rows(fig, name)
             if rows:
                 self.carried.add(name)
-                return {k: np.array([_num(r[k]) for r in rows]) for k in rows[0]
-                        if k not in ("run", "material", "rupture")}
-        return {}
+                return rows
+        return []
+
+    def _carried_columns(self, figures, name: str) -> dict:
+        """Columns (float arrays) of carried_rows()."""
+        rows = self.carried_rows(figures, name)
+        return {k: np.array([_num(r[k]) for r in rows]) for k in rows[0]
+                if k not in ("run", "material", "rupture")} if rows else {}
 
     def has_file(self, name: str, file: str) -> bool:
         return (self.out / "runs" / name / file).exists()
