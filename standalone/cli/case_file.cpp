@@ -366,15 +366,25 @@ LoadedCase parse_case(std::string_view toml_text, const std::string& source_name
 
   LoadedCase loaded;
   loaded.def = CaseReader(source_name, origin).read(root);
-  std::ostringstream resolved;
-  resolved << toml::toml_formatter(root) << '\n';
   // The state a `sample.from` case starts from is part of the case: its hash
   // is recorded (and so covered by the checkpoint's case hash: --resume
   // refuses to continue once the earlier run's checkpoint has changed).
-  if (loaded.def.start)
-    resolved << fmt::format("# sample.from: {} (FNV-1a 64 of its bytes: {:016x})\n", "checkpoint.bin",
-                            loaded.def.start->checkpoint_hash);
-  loaded.resolved_toml = resolved.str();
+  const auto resolved_text = [&](const toml::table& table) {
+    std::ostringstream resolved;
+    resolved << toml::toml_formatter(table) << '\n';
+    if (loaded.def.start)
+      resolved << fmt::format("# sample.from: {} (FNV-1a 64 of its bytes: {:016x})\n", "checkpoint.bin",
+                              loaded.def.start->checkpoint_hash);
+    return resolved.str();
+  };
+  loaded.resolved_toml = resolved_text(root);
+  loaded.case_hash_as_spelled = case_hash(loaded.resolved_toml);
+  loaded.case_hash = loaded.case_hash_as_spelled;
+  if (loaded.def.start) {
+    toml::table by_content = root;  // the folder named by what it holds, not by how its path is written
+    by_content["sample"].as_table()->insert_or_assign("from", "(the checkpoint.bin below)");
+    loaded.case_hash = case_hash(resolved_text(by_content));
+  }
   return loaded;
 }
 

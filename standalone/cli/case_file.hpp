@@ -7,6 +7,7 @@
 // the core's: cemcd::World's constructor throws them.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -19,6 +20,14 @@ namespace cemcd::cli {
 struct LoadedCase {
   CaseDef def;
   std::string resolved_toml;  // the case with the overrides applied, as TOML (for the record)
+  // What a checkpoint of this case carries and --resume checks: the hash of
+  // resolved_toml with sample.from's path replaced by the hash of the
+  // checkpoint it names, so that another spelling of the same folder
+  // ("../runs/x", "/abs/runs/x") is the same case.
+  std::uint64_t case_hash = 0;
+  // The hash of resolved_toml as written, path spelling included: what
+  // checkpoints of sample.from cases held until December 2026; still accepted.
+  std::uint64_t case_hash_as_spelled = 0;
 };
 
 // Reads and checks `file`; `overrides` are "table.key=value" or

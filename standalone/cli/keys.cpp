@@ -313,13 +313,16 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"stage", "rate", T::Number, "dimensionless", show(spec_defaults.rate), false, positive(), {}, {"shear"},
        "v_wall = rate sqrt(sigma_ref / rho), sigma_ref = max(|sigma_wall|, 0.02 stress_scale)",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.rate = number(v); }});
-  add({"stage", "max_height_ratio", T::Number, "dimensionless", "none", false, positive(), {},
+  add({"stage", "max_height_ratio", T::Number, "dimensionless",
+       fmt::format("{} if sigma_star < 0, else none", kDefaultTornHeightRatio), false, positive(), {},
        {"confine", "shear"},
        "stop once the top wall's height above the bottom wall exceeds this times its height at the stage start "
        "(a sample torn under tension); flagged torn in summary.json",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.max_height_ratio = number(v); }});
-  add({"stage", "max_time", T::Number, "s", "none", false, positive(), {}, protocol_kinds,
-       "simulated time at most; then the stage stops, flagged timed_out in summary.json",
+  add({"stage", "max_time", T::Number, "s", fmt::format("{} dt, shear: none", kDefaultMaxSteps), false, positive(), {},
+       protocol_kinds,
+       "simulated time at most; then the stage stops, flagged timed_out in summary.json (unset: aggregate, "
+       "densify and confine stop after that many steps, so that a criterion never met still ends)",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.max_time = number(v); }});
   add({"stage", "dt", T::Number, "s", "rule", false, positive(), {}, protocol_kinds,
        "time step; default: the rule dt = step_fraction <d> / v_ref (shear: / v_wall)",

@@ -55,7 +55,8 @@ bool has_shear_stage(const CaseDef& def) {
 }
 
 // The checkpoint --resume continues from, checked against the case.
-Checkpoint checkpoint_to_resume(const fs::path& out_dir, std::uint64_t hash, const CaseDef& def) {
+Checkpoint checkpoint_to_resume(const fs::path& out_dir, const LoadedCase& loaded) {
+  const CaseDef& def = loaded.def;
   const fs::path file = out_dir / "checkpoint.bin";
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
@@ -68,7 +69,7 @@ Checkpoint checkpoint_to_resume(const fs::path& out_dir, std::uint64_t hash, con
   } catch (const CheckpointError& e) {
     throw InputError("--resume", fmt::format("cannot resume from {}: {}", file.string(), e.what()));
   }
-  if (c.case_hash != hash)
+  if (c.case_hash != loaded.case_hash && c.case_hash != loaded.case_hash_as_spelled)
     throw InputError("--resume", fmt::format("{} was written by another case (the resolved case differs: resume "
                                              "with the same case file and the same --set options)",
                                              file.string()));
@@ -108,14 +109,14 @@ struct CreatedDir {
 RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostream& log,
                    const RunOptions& options) {
   const CaseDef& def = loaded.def;
-  const std::uint64_t hash = case_hash(loaded.resolved_toml);
+  const std::uint64_t hash = loaded.case_hash;
   // --- everything that can reject the input, before the folder is touched ---
   check_out_dir(out_dir);
   const std::vector<const StageRunner*> kinds = kinds_of(def);
   std::optional<World> world_holder;
   RunBook book;
   if (options.resume) {
-    Checkpoint c = checkpoint_to_resume(out_dir, hash, def);
+    Checkpoint c = checkpoint_to_resume(out_dir, loaded);
     world_holder.emplace(std::move(c.world));
     book = std::move(c.book);
   } else {

@@ -58,12 +58,14 @@ void protocol_common(ordered_json& j, const World& world, const StageEnd& e, con
   j["stress_scale"] = quantity(def.stress_scale_pa, "Pa");
   const bool torn = stage_torn(world, e.stage->spec, p);
   j["timed_out"] = p.timed_out;
-  if (std::isfinite(e.stage->spec.max_height_ratio)) {  // only where asked: other summaries keep their bytes
+  const double max_height_ratio = stage_max_height_ratio(e.stage->spec);
+  if (std::isfinite(max_height_ratio)) {  // only where a bound is in force: other summaries keep their bytes
     j["torn"] = torn;
-    j["max_height_ratio"] = quantity(e.stage->spec.max_height_ratio, "dimensionless");
+    j["max_height_ratio"] = quantity(max_height_ratio, "dimensionless");
   }
   j["criterion_met"] = p.done && !p.timed_out && !torn;
-  j["max_time"] = quantity_if(std::isfinite(e.stage->spec.max_time), e.stage->spec.max_time, "s");
+  const double max_time = stage_max_time(e.stage->spec, p);
+  j["max_time"] = quantity_if(std::isfinite(max_time), max_time, "s");
 }
 
 }  // namespace

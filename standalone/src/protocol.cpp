@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cemcd {
 
@@ -41,9 +42,20 @@ double rms_disk_speed(const World& world) {
   return mass > 0.0 ? std::sqrt(2.0 * world.kinetic_energy() / mass) : 0.0;
 }
 
+double stage_max_height_ratio(const StageSpec& spec) {
+  if (std::isfinite(spec.max_height_ratio)) return spec.max_height_ratio;
+  const bool wall_stage = spec.kind == StageKind::Confine || spec.kind == StageKind::Shear;
+  return wall_stage && spec.sigma_star < 0.0 ? kDefaultTornHeightRatio : std::numeric_limits<double>::infinity();
+}
+
+double stage_max_time(const StageSpec& spec, const StageProgress& p) {
+  if (std::isfinite(spec.max_time) || spec.kind == StageKind::Shear) return spec.max_time;
+  return static_cast<double>(kDefaultMaxSteps) * p.dt;
+}
+
 bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& p) {
   const bool wall_stage = spec.kind == StageKind::Confine || spec.kind == StageKind::Shear;
-  return wall_stage && wall_height(world) > spec.max_height_ratio * p.height0;
+  return wall_stage && wall_height(world) > stage_max_height_ratio(spec) * p.height0;
 }
 
 double stage_gamma(const World& world, const StageProgress& p) {
@@ -168,7 +180,10 @@ bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws
       break;
   }
   if (!p.done && stage_torn(world, spec, p)) p.done = true;  // summary.json: torn, criterion not met
-  if (!p.done && world.time() - p.time0 >= spec.max_time) {
+  // The default bound counts steps: a sum of dt would reach it a step early or late.
+  const bool past_default = !std::isfinite(spec.max_time) && spec.kind != StageKind::Shear &&
+                            p.steps >= kDefaultMaxSteps;
+  if (!p.done && (world.time() - p.time0 >= spec.max_time || past_default)) {
     p.done = true;
     p.timed_out = true;
   }

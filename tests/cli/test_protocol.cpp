@@ -3,7 +3,8 @@
 // series rows of the four stages, profile.csv, the summary's shear figures,
 // VTK frames that parse, byte-identical outputs for the same case, and
 // --resume after --stop-after-steps or after a SIGKILL giving the very bytes
-// of an uninterrupted run.
+// of an uninterrupted run; the default bounds of a stage that sets none
+// (a torn sample, a criterion never met).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -21,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cemcd/protocol.hpp"
 #include "checkpoint.hpp"
 #include "cli_support.hpp"
 
@@ -441,16 +443,19 @@ TEST(cli_protocol, OutputKeysSetRowsLayersAndCheckpoints) {
 }
 
 // A confinement and a shear pulling at sigma* = -1 (about ten times the
-// sample's tensile strength) tear the sample: with max_height_ratio each
-// stage stops at the first step past 1.5 times its start height, flagged
-// torn, its criterion not met, long before its max_time. The bottom wall is
-// at y = 0, so y_wall is the height.
+// sample's tensile strength) tear the sample: each stage stops at the first
+// step past 1.5 times its start height, flagged torn, its criterion not met,
+// long before its max_time. The shear sets max_height_ratio = 1.5; the
+// confinement sets none and gets the default bound under tension
+// (kDefaultTornHeightRatio, 1.5). The bottom wall is at y = 0, so y_wall is
+// the height.
 TEST(cli_protocol, TornSampleStopsItsStage) {
+  ASSERT_EQ(kDefaultTornHeightRatio, 1.5);
   TempDir tmp;
   const fs::path out = tmp / "out";
   run_ok(out, tmp.path(),
-         {"--set", "stage.2.sigma_star=-1", "--set", "stage.2.max_height_ratio=1.5", "--set", "stage.3.sigma_star=-1",
-          "--set", "stage.3.max_height_ratio=1.5", "--set", "stage.3.max_time=20"});
+         {"--set", "stage.2.sigma_star=-1", "--set", "stage.3.sigma_star=-1", "--set", "stage.3.max_height_ratio=1.5",
+          "--set", "stage.3.max_time=20"});
   const json s = json::parse(read_text(out / "summary.json"));
   const auto& st = s.at("stages");
   ASSERT_EQ(st.size(), 4u);
@@ -467,6 +472,38 @@ TEST(cli_protocol, TornSampleStopsItsStage) {
     EXPECT_LT(ratio, 2.0);
     EXPECT_LT(st[k].at("time").at("value").get<double>(), 1.0);  // of max_time 20 s
   }
+}
+
+// A confinement whose criterion is never met (tolerances no step can meet),
+// with no max_time, stops after the default kDefaultMaxSteps steps, flagged
+// timed_out, its bound (that many dt) in summary.json; a confinement under
+// compression has no height bound (no `torn` in its summary).
+TEST(cli_protocol, EquilibriumStageWithoutMaxTimeStopsAtTheDefaultBound) {
+  TempDir tmp;
+  write_text(tmp / "never.toml", R"(
+[sample]
+n = 4
+seed = 1
+[[stage]]
+kind = "aggregate"
+max_time = 0.05
+[[stage]]
+kind = "confine"
+sigma_star = 0.02
+speed_tol = 1e-300
+force_tol = 1e-300
+)");
+  const fs::path out = tmp / "out";
+  const RunResult r = run_cemcd({"run", (tmp / "never.toml").string(), "--out", out.string()}, tmp.path());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json st = json::parse(read_text(out / "summary.json")).at("stages").at(1);
+  EXPECT_EQ(st.at("steps").at("value").get<std::int64_t>(), kDefaultMaxSteps);
+  EXPECT_TRUE(st.at("timed_out").get<bool>());
+  EXPECT_FALSE(st.at("criterion_met").get<bool>());
+  EXPECT_FALSE(st.contains("torn"));
+  const double dt = st.at("dt").at("value").get<double>();
+  EXPECT_NEAR(st.at("max_time").at("value").get<double>(), static_cast<double>(kDefaultMaxSteps) * dt, 1e-9 * dt);
+  EXPECT_NEAR(st.at("time").at("value").get<double>(), static_cast<double>(kDefaultMaxSteps) * dt, 1e-3 * dt);
 }
 
 TEST(cli_protocol, ResumeOfAnotherCaseIsRejected) {

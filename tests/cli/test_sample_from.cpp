@@ -2,7 +2,9 @@
 // earlier run (DIR/checkpoint.bin). The earlier run is the 64-disk protocol
 // case cut to aggregate + densify; a second case `from` it runs a confine and
 // a short shear. Checks: it starts where the first ended (same disks, same
-// void ratio), its own stages run, --resume of it works, and a bad `from` (no
+// void ratio), its own stages run, --resume of it works (with any spelling
+// of the folder's path, and from checkpoints hashed with the path as
+// spelled), and a bad `from` (no
 // folder, no checkpoint, a damaged one, an unfinished run, other [sample]
 // keys or [[disk]] with it, the box in [world]) exits 2 naming the key and
 // leaves the output folder untouched.
@@ -13,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "case_file.hpp"
+#include "checkpoint.hpp"
 #include "cli_support.hpp"
 
 namespace cemcd::test {
@@ -130,10 +134,35 @@ TEST_F(SampleFrom, AbsolutePathAndResumeGiveTheSameResults) {
   const RunResult stopped = run("parts", text, {"--stop-after-steps", std::to_string(start + 150)});
   ASSERT_EQ(stopped.status, 0) << stopped.err;
   EXPECT_FALSE(fs::exists(dir() / "parts.out" / "summary.json"));
-  const RunResult resumed = run("parts", text, {"--resume"});
+  // Resumed with another spelling of the same folder (relative, through ".."): the same case.
+  const RunResult resumed = run("parts", test_case("./src/../src"), {"--resume"});
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_EQ(read_text(dir() / "parts.out" / "summary.json"), read_text(dir() / "whole.out" / "summary.json"));
   EXPECT_EQ(read_text(dir() / "parts.out" / "series.csv"), read_text(dir() / "whole.out" / "series.csv"));
+}
+
+TEST_F(SampleFrom, ResumeAcceptsACheckpointHashedWithThePathAsSpelled) {
+  // Checkpoints of `from` cases written before the path was left out of the
+  // case hash carry the hash of the case as spelled: they still resume, to
+  // the results of an uninterrupted run; a hash of neither form is refused.
+  const std::string text = test_case("src");
+  ASSERT_EQ(run("whole_rel", text).status, 0);
+  const long long start = summary_of(dir() / "src")["steps"]["value"].get<long long>();
+  ASSERT_EQ(run("legacy", text, {"--stop-after-steps", std::to_string(start + 150)}).status, 0);
+  const cli::LoadedCase loaded = cli::load_case(dir() / "legacy.toml");
+  ASSERT_NE(loaded.case_hash, loaded.case_hash_as_spelled);
+  const fs::path ckpt = dir() / "legacy.out" / "checkpoint.bin";
+  const cli::Checkpoint c = cli::read_checkpoint(ckpt);
+  EXPECT_EQ(c.case_hash, loaded.case_hash);  // what this version writes
+  cli::write_checkpoint(ckpt, loaded.case_hash ^ 1u, c.world, c.book);
+  const RunResult refused = run("legacy", text, {"--resume"});
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("--resume"), std::string::npos) << refused.err;
+  cli::write_checkpoint(ckpt, loaded.case_hash_as_spelled, c.world, c.book);
+  const RunResult resumed = run("legacy", text, {"--resume"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(read_text(dir() / "legacy.out" / "summary.json"), read_text(dir() / "whole_rel.out" / "summary.json"));
+  EXPECT_EQ(read_text(dir() / "legacy.out" / "series.csv"), read_text(dir() / "whole_rel.out" / "series.csv"));
 }
 
 TEST_F(SampleFrom, TheCaseOwnSolverSettingsApply) {

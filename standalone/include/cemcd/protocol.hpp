@@ -29,7 +29,10 @@ struct StageSpec {
   StageKind kind = StageKind::Aggregate;
   double sigma_star = 0.0;   // sigma_wall / stress_scale (densify, confine, shear), dimensionless
   double gamma_max = 2.5;    // shear: stop at this shear strain, dimensionless
-  double max_time = std::numeric_limits<double>::infinity();  // s of simulated time; then stop, flagged
+  // s of simulated time; then stop, flagged timed_out. Unset (infinite):
+  // aggregate, densify and confine stop after kDefaultMaxSteps steps instead
+  // (a criterion that is never met must not run for ever); shear has no bound.
+  double max_time = std::numeric_limits<double>::infinity();
   double dt = 0.0;           // s; 0: the stage's rule (step_fraction <d> / v_ref)
   double step_fraction = 0.0;  // displacement per step at v_ref / <d>; 0: the kind's default
   // Aggregate: at rest once the kinetic energy is below ke_ratio times its
@@ -51,8 +54,17 @@ struct StageSpec {
   // than max_height_ratio times its height at the stage start. Under tension
   // a torn sample lets the wall leave with the disks attached to it, and the
   // stage would otherwise run on to max_time with nothing left to measure.
+  // Unset (infinite): kDefaultTornHeightRatio where sigma_star < 0, else none.
   double max_height_ratio = std::numeric_limits<double>::infinity();  // dimensionless
 };
+
+// Bounds in force where a stage sets none (StageSpec::max_time,
+// max_height_ratio). 100000 steps: the studies' longest densification took
+// 68000 (tests that come to rest take ~50). 1.5: a test that holds dilates by
+// a few percent at most.
+constexpr std::int64_t kDefaultMaxSteps = 100000;  // steps (aggregate, densify, confine)
+constexpr double kDefaultTornHeightRatio = 1.5;   // dimensionless (confine, shear; sigma_star < 0)
+
 
 // Default displacement per step / <d> at the stage's reference speed.
 double default_step_fraction(StageKind k);
@@ -93,7 +105,12 @@ StageProgress begin_stage(World& world, const StageSpec& spec, const ProtocolLaw
 bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws,
                    StageProgress& progress);
 
-// Whether a confine or shear stage's top wall is past max_height_ratio times
+// The stage's height bound in force (infinite: none).
+double stage_max_height_ratio(const StageSpec& spec);
+// The stage's simulated-time bound in force, s (infinite: none); the default
+// one is kDefaultMaxSteps steps of the stage's dt.
+double stage_max_time(const StageSpec& spec, const StageProgress& progress);
+// Whether a confine or shear stage's top wall is past its height bound times
 // its start height (false for the other kinds).
 bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& progress);
 // Shear strain of the stage so far: (x_shift - x_shift0) / height.
