@@ -113,6 +113,7 @@ def run_stage(eng, kind, series=None, row_every=None, progress_every=None, row_g
     last = series.record(eng) if series is not None else eng.observe()
     last['dt'] = info['dt']
     last['timed_out'] = eng.stageTimedOut
+    last['torn'] = eng.stageTorn
     return last
 
 

@@ -8,6 +8,8 @@
   4. O.save/O.load and O.saveTmp/O.loadTmp in the middle of a protocol stage:
      the continued run equals the uninterrupted one bit for bit; labels survive
   5. a protocol stage (densify) runs and reports; generateSample is the core's
+  6. under tension a confinement stops once torn, at the default height bound
+     or the one asked for (stageTorn)
     scripts/yade/run_yade.sh --python tests/yade/plugin_checks.py OUTDIR
 Prints PASS/FAIL; exit status 0/1.
 """
@@ -151,8 +153,30 @@ check(cd.stageDone, 'densify stage reaches its end')
 s = CemcdEngine.generateSample(16, 7)
 check(len(s['disks']) == 16 and abs(s['width'] - 4 * 1.6 * 0.01) < 1e-15, 'generateSample')
 
+# 6. under tension a confinement stops once the sample has torn: at the core's default height bound (1.5 times
+# the height at the stage start) or at the one asked for; flagged stageTorn, not stageTimedOut. beginStage
+# right after O.loadTmp, before any step, also checks that a loaded engine uses the present scene.
+O.saveTmp('before_tension')
+for bound in (None, 1.2):
+    O.loadTmp('before_tension')
+    info = cd.beginStage('confine', sigmaStar=-1.0, maxTime=50.0,
+                         **({} if bound is None else {'maxHeightRatio': bound}))
+    while not cd.stageDone:
+        O.step()
+    ratio = (O.bodies[cd.topWallId].state.pos[1] - O.bodies[cd.bottomWallId].state.pos[1]) / info['height0']
+    asked = 1.5 if bound is None else bound
+    print(f'  [tension] maxHeightRatio {bound}: stopped after {cd.stageSteps} steps at height ratio {ratio:.4g}, '
+          f'torn {cd.stageTorn}, timed out {cd.stageTimedOut}')
+    check(cd.stageTorn and not cd.stageTimedOut and asked < ratio < asked + 0.3,
+          f'confine at sigma* = -1 torn past a height ratio of {asked} ({"default" if bound is None else "asked"})')
+try:
+    cd.beginStage('confine', sigmaStar=-1.0, maxHeightRatio=0.0)
+    check(False, 'beginStage refuses maxHeightRatio = 0')
+except Exception as e:
+    check('maxHeightRatio' in str(e), f'beginStage refuses maxHeightRatio = 0 ({e})')
+
 if failures:
     print(f'FAIL: plugin_checks: {len(failures)} failed: ' + '; '.join(failures))
     sys.exit(1)
-print('PASS: plugin_checks: classes, forces, interactions, stress, save/load, stages')
+print('PASS: plugin_checks: classes, forces, interactions, stress, save/load, stages, height bound')
 sys.exit(0)

@@ -139,7 +139,11 @@ CemcdEngine::~CemcdEngine() = default;
 
 void CemcdEngine::ensureScene()
 {
-	if (!scene) scene = Omega::instance().getScene().get();
+	// Always the present scene: an engine made by O.load / O.loadTmp got the
+	// scene of its construction, destroyed once the load completes, and YADE
+	// sets `scene` only when it steps; a method called from Python before the
+	// first step (beginStage right after O.load) would read a dangling pointer.
+	scene = Omega::instance().getScene().get();
 	if (!impl_) impl_ = std::make_shared<CemcdEngineImpl>();
 }
 
@@ -288,7 +292,7 @@ void CemcdEngine::build()
 	m.ref_height            = (s.bottom.present && s.top.present) ? s.top.y - s.bottom.y : 0.0;
 	m.ref_x_shift           = s.top.x_shift;
 	stage                   = "";
-	stageDone = stageTimedOut = false;
+	stageDone = stageTimedOut = stageTorn = false;
 	stageSteps                = 0;
 
 	// 2D masses per unit thickness, as the core uses them.
@@ -419,6 +423,7 @@ void CemcdEngine::action()
 		stageSteps    = m.progress.steps;
 		stageDone     = m.progress.done;
 		stageTimedOut = m.progress.timed_out;
+		stageTorn     = m.progress.done && cemcd::stage_torn(*m.world, m.spec, m.progress);
 		stageGamma    = cemcd::stage_gamma(*m.world, m.progress);
 	} else
 		m.world->step();
@@ -709,24 +714,26 @@ void CemcdEngine::assignInitial()
 
 py::dict CemcdEngine::beginStage(
         const std::string& kind, Real sigmaStar, Real gammaMax, Real maxTime, Real dt, Real stepFraction, Real keRatio, Real speedTol, Real forceTol,
-        int windowSteps, Real rate)
+        int windowSteps, Real rate, Real maxHeightRatio)
 {
 	ensureWorld();
 	CemcdEngineImpl& m = *impl_;
+	if (!(maxHeightRatio > 0.0)) fail("beginStage: maxHeightRatio must be > 0 (the height bound / the height at the stage start)");
 	applyControls(); // the attributes' present values first
 	cemcd::StageSpec spec;
-	spec.kind          = stage_from(kind);
-	spec.sigma_star    = sigmaStar;
-	spec.gamma_max     = gammaMax;
-	spec.max_time      = maxTime;
-	spec.dt            = dt;
-	spec.step_fraction = stepFraction;
-	spec.ke_ratio      = keRatio;
-	spec.speed_tol     = speedTol;
-	spec.force_tol     = forceTol;
-	spec.window_steps  = windowSteps;
-	spec.rate          = rate;
-	m.spec             = spec;
+	spec.kind             = stage_from(kind);
+	spec.sigma_star       = sigmaStar;
+	spec.gamma_max        = gammaMax;
+	spec.max_time         = maxTime;
+	spec.dt               = dt;
+	spec.step_fraction    = stepFraction;
+	spec.ke_ratio         = keRatio;
+	spec.speed_tol        = speedTol;
+	spec.force_tol        = forceTol;
+	spec.window_steps     = windowSteps;
+	spec.rate             = rate;
+	spec.max_height_ratio = maxHeightRatio;
+	m.spec                = spec;
 	try {
 		m.progress = cemcd::begin_stage(*m.world, spec, m.laws, m.protocol);
 	} catch (const cemcd::InputError& e) {
@@ -737,6 +744,7 @@ py::dict CemcdEngine::beginStage(
 	stage         = kind;
 	stageDone     = false;
 	stageTimedOut = false;
+	stageTorn     = false;
 	stageSteps    = 0;
 	stageGamma    = 0.0;
 	writeBack(); // attached disks now move with their wall
@@ -761,7 +769,7 @@ void CemcdEngine::endStage()
 	}
 	m.stage_active = false;
 	stage          = "";
-	stageDone = stageTimedOut = false;
+	stageDone = stageTimedOut = stageTorn = false;
 	stageSteps                = 0;
 }
 

@@ -114,7 +114,8 @@ public:
 	void                    zeroVelocities();
 	void                    assignInitial();
 	::boost::python::dict   beginStage(const std::string& kind, Real sigmaStar, Real gammaMax, Real maxTime, Real dt, Real stepFraction,
-	                                   Real keRatio, Real speedTol, Real forceTol, int windowSteps, Real rate);
+	                                   Real keRatio, Real speedTol, Real forceTol, int windowSteps, Real rate,
+	                                   Real maxHeightRatio);
 	void                    endStage();
 	Real                    kineticEnergy();
 	Real                    topWallForce();
@@ -169,6 +170,7 @@ public:
 		((std::string,stage,"",Attr::readonly,"kind of the protocol stage begun by beginStage(), '' if none"))
 		((bool,stageDone,false,Attr::readonly,"the stage's criterion was met (or its max_time reached)"))
 		((bool,stageTimedOut,false,Attr::readonly,"the stage stopped at its max_time"))
+		((bool,stageTorn,false,Attr::readonly,"the stage stopped at its height bound (maxHeightRatio; by default 1.5 for confine and shear under tension): the sample tore"))
 		((long,stageSteps,0,Attr::readonly,"steps done in the present stage"))
 		((Real,stageGamma,0.0,Attr::readonly,"shear strain of the present stage so far: (x shift of the top wall since the stage start) / wall height"))
 		((int,iterations,0,Attr::readonly,"NLGS sweeps of the last step"))
@@ -189,8 +191,8 @@ public:
 		.def("detachFromWalls",&CemcdEngine::detachFromWalls,"Undo attachToWalls().")
 		.def("zeroVelocities",&CemcdEngine::zeroVelocities,"Set the velocities of all free disks to zero.")
 		.def("assignInitial",&CemcdEngine::assignInitial,"Start of a test (paper Table I): every contact within delta_c gets an intact bond with the initial law, the others the residual law (lawSet='test'), and no bond forms afterwards (bondCreation='never').")
-		.def("beginStage",&CemcdEngine::beginStage,(::boost::python::arg("kind"),::boost::python::arg("sigmaStar")=0.0,::boost::python::arg("gammaMax")=2.5,::boost::python::arg("maxTime")=std::numeric_limits<double>::infinity(),::boost::python::arg("dt")=0.0,::boost::python::arg("stepFraction")=0.0,::boost::python::arg("keRatio")=1e-3,::boost::python::arg("speedTol")=1e-3,::boost::python::arg("forceTol")=1e-2,::boost::python::arg("windowSteps")=50,::boost::python::arg("rate")=0.01),
-			"Begin a protocol stage of the core (cemcd::begin_stage): kind 'aggregate', 'densify', 'confine' or 'shear', with the standalone program's keys. Sets O.dt to the stage's step, the laws, the bond creation, the wall control (and syncs sigmaWall, wallVx, lawSet, bondCreation, gravity). Each O.step then advances the stage; stageDone tells when its criterion holds. Returns the stage's dt, v_ref, sigma_wall, v_wall, attached.")
+		.def("beginStage",&CemcdEngine::beginStage,(::boost::python::arg("kind"),::boost::python::arg("sigmaStar")=0.0,::boost::python::arg("gammaMax")=2.5,::boost::python::arg("maxTime")=std::numeric_limits<double>::infinity(),::boost::python::arg("dt")=0.0,::boost::python::arg("stepFraction")=0.0,::boost::python::arg("keRatio")=1e-3,::boost::python::arg("speedTol")=1e-3,::boost::python::arg("forceTol")=1e-2,::boost::python::arg("windowSteps")=50,::boost::python::arg("rate")=0.01,::boost::python::arg("maxHeightRatio")=std::numeric_limits<double>::infinity()),
+			"Begin a protocol stage of the core (cemcd::begin_stage): kind 'aggregate', 'densify', 'confine' or 'shear', with the standalone program's keys and their defaults (infinite maxTime: aggregate, densify and confine stop after 100000 steps, stageTimedOut; infinite maxHeightRatio: 1.5 for confine and shear under tension, stageTorn). Sets O.dt to the stage's step, the laws, the bond creation, the wall control (and syncs sigmaWall, wallVx, lawSet, bondCreation, gravity). Each O.step then advances the stage; stageDone tells when its criterion holds. Returns the stage's dt, v_ref, sigma_wall, v_wall, attached.")
 		.def("endStage",&CemcdEngine::endStage,"Forget the present stage (the World keeps its settings; steps go on plainly).")
 		.def("kineticEnergy",&CemcdEngine::kineticEnergy,"Kinetic energy of the free disks, J/m.")
 		.def("topWallForce",&CemcdEngine::topWallForce,"Average force of the disks on the top wall over the last step, N/m (upward +).")
