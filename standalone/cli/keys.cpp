@@ -314,15 +314,17 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        "v_wall = rate sqrt(sigma_ref / rho), sigma_ref = max(|sigma_wall|, 0.02 stress_scale)",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.rate = number(v); }});
   add({"stage", "max_height_ratio", T::Number, "dimensionless",
-       fmt::format("{} if sigma_star < 0, else none", kDefaultTornHeightRatio), false, positive(), {},
+       fmt::format("{} if tension", kDefaultTornHeightRatio), false, positive(), {},
        {"confine", "shear"},
        "stop once the top wall's height above the bottom wall exceeds this times its height at the stage start "
-       "(a sample torn under tension); flagged torn in summary.json",
+       "(a sample torn under tension); flagged torn in summary.json (unset: the default where sigma_star < 0, "
+       "else no bound)",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.max_height_ratio = number(v); }});
-  add({"stage", "max_time", T::Number, "s", fmt::format("{} dt, shear: none", kDefaultMaxSteps), false, positive(), {},
+  add({"stage", "max_time", T::Number, "s", fmt::format("{} dt", kDefaultMaxSteps), false, positive(), {},
        protocol_kinds,
        "simulated time at most; then the stage stops, flagged timed_out in summary.json (unset: aggregate, "
-       "densify and confine stop after that many steps, so that a criterion never met still ends)",
+       "densify and confine stop after that many steps, so that a criterion never met still ends; shear: no "
+       "bound)",
        [](CaseDef& c, std::size_t i, const KeyValue& v) { stage(c, i).spec.max_time = number(v); }});
   add({"stage", "dt", T::Number, "s", "rule", false, positive(), {}, protocol_kinds,
        "time step; default: the rule dt = step_fraction <d> / v_ref (shear: / v_wall)",
