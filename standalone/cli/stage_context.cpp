@@ -67,8 +67,10 @@ void StageContext::after_step(std::optional<double> gamma, double gamma_max) {
   at.gamma = gamma;
   at.gamma_max = gamma_max;
   at.time_s = world_.time();
-  if (stage().kind != "steps" && std::isfinite(stage_max_time(stage().spec, book_.progress)))
-    at.time_limit_s = book_.progress.time0 + stage_max_time(stage().spec, book_.progress);
+  if (stage().kind != "steps") {
+    const double max_time = stage_max_time(stage().spec, book_.progress);
+    if (std::isfinite(max_time)) at.time_limit_s = book_.progress.time0 + max_time;
+  }
   at.iterations = report.iterations;
   progress_.update(stage_label_, at);
 }

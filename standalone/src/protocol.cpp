@@ -42,20 +42,30 @@ double rms_disk_speed(const World& world) {
   return mass > 0.0 ? std::sqrt(2.0 * world.kinetic_energy() / mass) : 0.0;
 }
 
+namespace {
+
+// The stages whose top wall can leave a torn sample behind.
+bool is_test_wall_stage(StageKind k) { return k == StageKind::Confine || k == StageKind::Shear; }
+
+// Whether the stage is bounded by kDefaultMaxSteps (it sets no max_time and is not a shear).
+bool has_default_step_bound(const StageSpec& spec) {
+  return !std::isfinite(spec.max_time) && spec.kind != StageKind::Shear;
+}
+
+}  // namespace
+
 double stage_max_height_ratio(const StageSpec& spec) {
   if (std::isfinite(spec.max_height_ratio)) return spec.max_height_ratio;
-  const bool wall_stage = spec.kind == StageKind::Confine || spec.kind == StageKind::Shear;
-  return wall_stage && spec.sigma_star < 0.0 ? kDefaultTornHeightRatio : std::numeric_limits<double>::infinity();
+  return is_test_wall_stage(spec.kind) && spec.sigma_star < 0.0 ? kDefaultTornHeightRatio
+                                                                  : std::numeric_limits<double>::infinity();
 }
 
 double stage_max_time(const StageSpec& spec, const StageProgress& p) {
-  if (std::isfinite(spec.max_time) || spec.kind == StageKind::Shear) return spec.max_time;
-  return static_cast<double>(kDefaultMaxSteps) * p.dt;
+  return has_default_step_bound(spec) ? static_cast<double>(kDefaultMaxSteps) * p.dt : spec.max_time;
 }
 
 bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& p) {
-  const bool wall_stage = spec.kind == StageKind::Confine || spec.kind == StageKind::Shear;
-  return wall_stage && wall_height(world) > stage_max_height_ratio(spec) * p.height0;
+  return is_test_wall_stage(spec.kind) && wall_height(world) > stage_max_height_ratio(spec) * p.height0;
 }
 
 double stage_gamma(const World& world, const StageProgress& p) {
@@ -181,8 +191,7 @@ bool advance_stage(World& world, const StageSpec& spec, const ProtocolLaws& laws
   }
   if (!p.done && stage_torn(world, spec, p)) p.done = true;  // summary.json: torn, criterion not met
   // The default bound counts steps: a sum of dt would reach it a step early or late.
-  const bool past_default = !std::isfinite(spec.max_time) && spec.kind != StageKind::Shear &&
-                            p.steps >= kDefaultMaxSteps;
+  const bool past_default = has_default_step_bound(spec) && p.steps >= kDefaultMaxSteps;
   if (!p.done && (world.time() - p.time0 >= spec.max_time || past_default)) {
     p.done = true;
     p.timed_out = true;

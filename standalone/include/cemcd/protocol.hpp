@@ -65,7 +65,6 @@ struct StageSpec {
 constexpr std::int64_t kDefaultMaxSteps = 100000;  // steps (aggregate, densify, confine)
 constexpr double kDefaultTornHeightRatio = 1.5;   // dimensionless (confine, shear; sigma_star < 0)
 
-
 // Default displacement per step / <d> at the stage's reference speed.
 double default_step_fraction(StageKind k);
 
