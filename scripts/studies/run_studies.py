@@ -2,7 +2,8 @@
 """Runs the studies of the paper (Figs. 8-19) and the convergence study.
 
     run_studies.py --scale small|paper [--jobs 2] [--out results/SCALE] [--only NAME ...]
-                   [--cemcd build/standalone/cemcd] [--no-run] [--no-report]
+                   [--cemcd build/standalone/cemcd] [--no-run] [--no-report] [--keep-summaries]
+                   [--status]
 
 Writes the cases under OUT/cases/, runs `cemcd run` for each into OUT/runs/NAME
 (in dependency order, up to --jobs at once), logs each run to OUT/logs/NAME.log,
@@ -13,7 +14,9 @@ the case it has now, from the samples its sources have now (a fingerprint of
 its case text and its sources' fingerprints, runs/NAME/study.fingerprint), so
 a changed parameter re-runs that run and everything that starts from it; one
 with a checkpoint of the same fingerprint is continued with --resume; so
-re-running the same command after an interruption continues the study. The
+re-running the same command after an interruption continues the study (with
+--keep-summaries, a committed summary of the present case counts as finished;
+--status shows where each run stands and changes nothing). The
 wall time of every run is kept in OUT/timings.json (a skipped run keeps the
 time it was measured with).
 """
@@ -41,8 +44,11 @@ def log(msg: str) -> None:
 
 
 class Runner:
-    def __init__(self, cemcd: Path, out: Path, jobs: int, deps: dict[str, list[str]] | None = None):
+    def __init__(self, cemcd: Path, out: Path, jobs: int, deps: dict[str, list[str]] | None = None,
+                 keep_summaries: bool = False):
         self.cemcd, self.out, self.jobs = cemcd, out, jobs
+        self.keep_summaries = keep_summaries
+        self.dependents: dict[str, list[str]] = {}  # run name -> the selected runs that start from it
         self.deps = deps or {}  # run name -> the runs it starts from (all runs of the study, selected or not)
         self.timings_path = out / "timings.json"
         self.timings = json.loads(self.timings_path.read_text()) if self.timings_path.exists() else {}
@@ -56,9 +62,19 @@ class Runner:
         return results_io.fingerprint(self.out, self.deps, name, self._fp)
 
     def complete(self, name: str) -> bool:
-        """The run's results are all there (a fresh clone has only the committed summaries)."""
+        """The run's results are all there (a fresh clone has only the committed summaries). With
+        keep_summaries, a summary.json stamped with the run's present fingerprint is enough, unless a
+        selected run that is not done starts from it (that one needs its final state)."""
         d = self.out / "runs" / name
-        return (d / "summary.json").exists() and (d / "series.csv").exists()
+        if not (d / "summary.json").exists():
+            return False
+        if (d / "series.csv").exists():
+            return True
+        if not self.keep_summaries or not (d / "study.fingerprint").exists():
+            return False
+        if (d / "study.fingerprint").read_text().strip() != self.fingerprint(name):
+            return False
+        return all(self.done(r) for r in self.dependents.get(name, []))
 
     def done(self, name: str) -> bool:
         d = self.out / "runs" / name
@@ -117,6 +133,10 @@ class Runner:
 
     def run_all(self, runs: list[studies.Run]) -> bool:
         self.running: dict = {}
+        self.dependents = {}
+        for r in runs:
+            for d in r.deps:
+                self.dependents.setdefault(d, []).append(r.name)
         try:
             return self._run_all(runs)
         except KeyboardInterrupt:
@@ -226,10 +246,23 @@ def main(argv=None) -> int:
     ap.add_argument("--cemcd", type=Path, default=ROOT / "build" / "standalone" / "cemcd")
     ap.add_argument("--no-run", action="store_true", help="only write the cases (and plots/report of what exists)")
     ap.add_argument("--no-report", action="store_true", help="skip the plots and the report")
+    ap.add_argument("--keep-summaries", action="store_true",
+                    help="count a run whose summary.json carries its present fingerprint as done even without its "
+                         "series.csv (a clone, or a folder whose series were not kept): it is not run again unless a "
+                         "run to be made starts from it")
+    ap.add_argument("--status", action="store_true",
+                    help="only print where the (selected) runs stand: done, running, stopped at a checkpoint or "
+                         "not started, with the last progress line, CPU time and last row of those in progress; "
+                         "changes nothing")
     a = ap.parse_args(argv)
     out = (a.out or ROOT / "results" / a.scale).resolve()
     all_runs = studies.build_runs(a.scale)
     runs = studies.select(all_runs, a.only)
+    if a.status:
+        import status
+        print(status.format_status(status.study_status(out, [r.name for r in runs],
+                                                       {r.name: r.deps for r in all_runs})), end="")
+        return 0
     out.mkdir(parents=True, exist_ok=True)
     studies.write_cases(all_runs, out, a.scale)  # all cases and the full manifest
     log(f"study '{a.scale}': {len(runs)} runs, cases in {out / 'cases'}, --jobs {a.jobs}")
@@ -240,7 +273,8 @@ def main(argv=None) -> int:
             return 1
         t0 = time.time()
         try:
-            ok = Runner(a.cemcd, out, a.jobs, {r.name: r.deps for r in all_runs}).run_all(runs)
+            ok = Runner(a.cemcd, out, a.jobs, {r.name: r.deps for r in all_runs},
+                        keep_summaries=a.keep_summaries).run_all(runs)
         except KeyboardInterrupt:  # the runs are stopped and their time kept (run_all)
             return 130
         log(f"runs finished in {time.time() - t0:.1f} s")

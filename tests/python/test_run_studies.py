@@ -92,3 +92,32 @@ def test_a_fresh_start_drops_the_time_of_an_earlier_case(tmp_path):
     run(tmp_path, fake, out, runs, deps)
     t = json.loads((out / "timings.json").read_text())
     assert "other" not in t["_partial"] and t["other"]["cpu_s"] < 100 and not t["other"]["resumed"]
+
+
+def run_keeping(tmp_path, fake, out, runs, deps):
+    """One invocation with --keep-summaries: the runs it started."""
+    assert Runner(fake, out, 2, deps, keep_summaries=True).run_all(runs)
+    return calls(tmp_path)
+
+
+def test_keep_summaries_runs_only_what_is_missing_or_changed(tmp_path):
+    fake, out, runs, deps = make_study(tmp_path)
+    run(tmp_path, fake, out, runs, deps)
+    for r in runs:  # a clone: the committed summaries and fingerprints, no series
+        (out / "runs" / r.name / "series.csv").unlink()
+    assert run_keeping(tmp_path, fake, out, runs, deps) == []
+    # without the option every run is made again for its series
+    assert run(tmp_path, fake, out, runs, deps) == ["other", "src", "test"]
+    for r in runs:
+        (out / "runs" / r.name / "series.csv").unlink()
+    # a changed case runs again; so does its source, whose final state it starts from
+    (out / "cases" / "test.toml").write_text("# test\nx = 21\n")
+    assert run_keeping(tmp_path, fake, out, runs, deps) == ["src", "test"]
+    # a summary of another case (fingerprint mismatch) is not kept
+    assert not (out / "runs" / "other" / "series.csv").exists()  # kept above, not run
+    (out / "runs" / "other" / "study.fingerprint").write_text("0" * 64 + "\n")
+    assert run_keeping(tmp_path, fake, out, runs, deps) == ["other"]
+    # nor one without a fingerprint
+    (out / "runs" / "other" / "series.csv").unlink()
+    (out / "runs" / "other" / "study.fingerprint").unlink()
+    assert run_keeping(tmp_path, fake, out, runs, deps) == ["other"]

@@ -1,0 +1,176 @@
+"""Where a study stands, read off its folder without changing anything
+(`run_studies.py --status`): for each run, done / running / stopped at a
+checkpoint / not started, and for a run in progress its last progress line
+(stage, step, gamma), its CPU time so far and the last row it wrote (p*, q*,
+void ratio, kappa, band thickness), so that a multi-day study can be
+followed without reading its logs.
+
+The runs are judged against the case files in OUT/cases (those the last
+invocation wrote and its runs use), by the same fingerprints as the runner.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import results_io
+
+# Columns of the last series row shown for a run in progress (series.csv names).
+ROW_COLUMNS = ("p_star", "q_star", "void_ratio", "kappa", "band_thickness_d")
+PROGRESS_PREFIX = "cemcd: stage "  # cemcd's progress line (cli/progress.cpp); shown without its "cemcd: "
+LOG_TAIL_BYTES = 16384  # the progress lines are ~150 bytes: the last one is in here
+
+
+STATES = {
+    "done": "finished, of the case and sources it has now",
+    "summary only": ("a committed summary.json without its series.csv (a clone): the runner runs it again, "
+                     "unless --keep-summaries"),
+    "stale": "results of another case or sample: the runner runs it again",
+    "running": "a cemcd process is running it",
+    "stopped": "stopped with a checkpoint: the runner continues it (--resume)",
+    "not started": "",
+}
+
+
+@dataclass
+class RunStatus:
+    name: str
+    state: str                  # one of STATES
+    note: str = ""              # why a state is not the plain one (e.g. results of another case)
+    progress: str = ""          # the last progress line, without its "cemcd: " prefix
+    cpu_s: float | None = None  # CPU time spent on it so far (finished: in all)
+    last_row: dict = field(default_factory=dict)  # ROW_COLUMNS of the last series row (in progress)
+
+
+def _read(path: Path) -> str | None:
+    try:
+        return path.read_text().strip()
+    except OSError:
+        return None
+
+
+def last_progress_line(log: Path) -> str:
+    """The last progress line (`cemcd: stage ...`) of a run's log, from "stage" on ('' if none)."""
+    try:
+        with open(log, "rb") as f:
+            f.seek(max(0, f.seek(0, io.SEEK_END) - LOG_TAIL_BYTES))
+            tail = f.read().decode("utf-8", "replace")
+    except OSError:
+        return ""
+    for line in reversed(tail.replace("\r", "\n").split("\n")):
+        if line.startswith(PROGRESS_PREFIX):
+            return line[len("cemcd: "):].strip()
+    return ""
+
+
+def last_series_row(path: Path) -> dict:
+    """ROW_COLUMNS of the last complete row of a series file ({} if none): a row being written is skipped."""
+    try:
+        with open(path, "rb") as f:
+            header = f.readline().decode()
+            end = f.seek(0, io.SEEK_END)
+            start = max(len(header), end - LOG_TAIL_BYTES)
+            f.seek(start)
+            tail = f.read().decode("utf-8", "replace")
+    except OSError:
+        return {}
+    names = next(csv.reader([header]), [])
+    lines = [line for line in tail.split("\n") if line]
+    if start > len(header) and lines:
+        lines.pop(0)  # cut in the middle
+    if tail and not tail.endswith("\n") and lines:
+        lines.pop()  # still being written
+    for line in reversed(lines):
+        values = next(csv.reader([line]))
+        if len(values) == len(names):
+            row = dict(zip(names, values))
+            return {k: float(row[k]) for k in ROW_COLUMNS if row.get(k) not in (None, "")}
+    return {}
+
+
+def running_cpu_s(case: Path) -> float | None:
+    """CPU time (s) of a live `cemcd run CASE` process, None if there is none (Linux /proc)."""
+    case_s = str(case.resolve())
+    try:
+        pids = [p for p in os.listdir("/proc") if p.isdigit()]
+    except OSError:
+        return None
+    for pid in pids:
+        try:
+            args = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
+            if b"run" not in args or case_s.encode() not in args:
+                continue
+            stat = Path(f"/proc/{pid}/stat").read_text()
+        except OSError:
+            continue
+        fields = stat[stat.rindex(")") + 2:].split()  # after "pid (comm) "
+        utime, stime = int(fields[11]), int(fields[12])
+        return (utime + stime) / os.sysconf("SC_CLK_TCK")
+    return None
+
+
+def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, fp_cache: dict) -> RunStatus:
+    d = out / "runs" / name
+    case = out / "cases" / f"{name}.toml"
+    if not case.exists():
+        return RunStatus(name, "not started", "no case file yet")
+    fp = results_io.fingerprint(out, deps, name, fp_cache)
+    stamp = _read(d / "study.fingerprint")
+    cpu_live = running_cpu_s(case)
+    if cpu_live is None and (d / "summary.json").exists():
+        if not (d / "series.csv").exists():
+            return RunStatus(name, "summary only")
+        if stamp is None or stamp == fp:
+            return RunStatus(name, "done", "" if stamp else "from before fingerprints",
+                             cpu_s=timings.get(name, {}).get("cpu_s"))
+        return RunStatus(name, "stale")
+    started = _read(d / "study.started")
+    has_checkpoint = (d / "checkpoint.bin").exists()
+    if cpu_live is None and not has_checkpoint:
+        return RunStatus(name, "not started")
+    prev = timings.get("_partial", {}).get(name, {}).get("cpu_s", 0.0)
+    st = RunStatus(name, "running" if cpu_live is not None else "stopped",
+                   progress=last_progress_line(out / "logs" / f"{name}.log"),
+                   cpu_s=prev + (cpu_live or 0.0),
+                   last_row=last_series_row(d / "series.csv.tmp"))
+    if cpu_live is None and started is not None and started != fp:
+        st.note = "its checkpoint is of another case or sample (it will start afresh)"
+    elif cpu_live is None:
+        st.note = "continues from its checkpoint"
+    return st
+
+
+def study_status(out: Path, names: list[str], deps: dict[str, list[str]]) -> list[RunStatus]:
+    out = Path(out)
+    timings_path = out / "timings.json"
+    timings = json.loads(timings_path.read_text()) if timings_path.exists() else {}
+    cache: dict[str, str] = {}
+    return [run_status(out, deps, n, timings, cache) for n in names]
+
+
+def _g(x, fmt: str = ".4g") -> str:
+    return "" if x is None else format(x, fmt)
+
+
+def format_status(rows: list[RunStatus]) -> str:
+    """A count of each state, the finished runs by name, and a Markdown table of the others."""
+    by_state: dict[str, list[RunStatus]] = {}
+    for r in rows:
+        by_state.setdefault(r.state, []).append(r)
+    lines = [f"{len(rows)} runs: " + ", ".join(f"{len(by_state[s])} {s}" for s in STATES if s in by_state)]
+    for s in ("done", "summary only", "stale"):
+        if s in by_state:
+            lines.append(f"- {s} ({STATES[s]}): " + ", ".join(r.name for r in by_state[s]))
+    left = [r for s in ("running", "stopped", "not started") for r in by_state.get(s, [])]
+    if left:
+        lines += ["", "| run | state | last progress line | CPU s so far | " + " | ".join(ROW_COLUMNS) + " |",
+                  "|---|---|---|---:|" + "---:|" * len(ROW_COLUMNS)]
+        for r in left:
+            state = r.state + (f" ({r.note})" if r.note else "")
+            lines.append(f"| {r.name} | {state} | {r.progress} | {_g(r.cpu_s, '.0f')} | "
+                         + " | ".join(_g(r.last_row.get(k)) for k in ROW_COLUMNS) + " |")
+    return "\n".join(lines) + "\n"
