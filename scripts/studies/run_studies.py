@@ -16,13 +16,15 @@ a changed parameter re-runs that run and everything that starts from it; one
 with a checkpoint of the same fingerprint is continued with --resume; so
 re-running the same command after an interruption continues the study (with
 --keep-summaries, a committed summary of the present case counts as finished;
---status shows where each run stands and changes nothing). The
+--status shows where each run stands and changes nothing; a second runner
+into the same OUT stops at once). The
 wall time of every run is kept in OUT/timings.json (a skipped run keeps the
 time it was measured with).
 """
 from __future__ import annotations
 
 import argparse
+import fcntl
 import json
 import os
 import signal
@@ -36,6 +38,7 @@ ROOT = HERE.parent.parent
 sys.path.insert(0, str(HERE))
 
 import results_io  # noqa: E402
+import status  # noqa: E402
 import studies  # noqa: E402
 
 
@@ -231,6 +234,27 @@ class Runner:
         return not failed
 
 
+def lock_out(out: Path):
+    """Hold OUT/.run_studies.lock (flock, released when this process ends) so that a second runner into
+    the same folder stops at once instead of running the same runs into the same run folders. Returns the
+    open file (keep it), or None with a message if another runner holds it."""
+    f = open(out / status.LOCK_NAME, "a+")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        f.seek(0)
+        pid = f.read().strip() or "?"
+        f.close()
+        print(f"run_studies: another run_studies.py (pid {pid}) is running into {out}; wait for it to end or "
+              f"stop it (kill -TERM {pid}: its runs keep a checkpoint), then run this again", file=sys.stderr)
+        return None
+    f.seek(0)
+    f.truncate()
+    f.write(f"{os.getpid()}\n")
+    f.flush()
+    return f
+
+
 def _sigterm(signum, frame):
     raise KeyboardInterrupt
 
@@ -259,11 +283,15 @@ def main(argv=None) -> int:
     all_runs = studies.build_runs(a.scale)
     runs = studies.select(all_runs, a.only)
     if a.status:
-        import status
         print(status.format_status(status.study_status(out, [r.name for r in runs],
-                                                       {r.name: r.deps for r in all_runs})), end="")
+                                                       {r.name: r.deps for r in all_runs}),
+                                   status.runner_pid(out)), end="")
         return 0
     out.mkdir(parents=True, exist_ok=True)
+    if not a.no_run:
+        lock = lock_out(out)  # noqa: F841 (held until the process ends)
+        if lock is None:
+            return 1
     studies.write_cases(all_runs, out, a.scale)  # all cases and the full manifest
     log(f"study '{a.scale}': {len(runs)} runs, cases in {out / 'cases'}, --jobs {a.jobs}")
     ok = True

@@ -11,6 +11,7 @@ invocation wrote and its runs use), by the same fingerprints as the runner.
 from __future__ import annotations
 
 import csv
+import fcntl
 import io
 import json
 import os
@@ -23,6 +24,8 @@ import results_io
 ROW_COLUMNS = ("p_star", "q_star", "void_ratio", "kappa", "band_thickness_d")
 PROGRESS_PREFIX = "cemcd: stage "  # cemcd's progress line (cli/progress.cpp); shown without its "cemcd: "
 LOG_TAIL_BYTES = 16384  # the progress lines are ~150 bytes: the last one is in here
+# run_studies.py holds an exclusive flock on OUT/LOCK_NAME while it runs, with its pid in it.
+LOCK_NAME = ".run_studies.lock"
 
 
 STATES = {
@@ -113,6 +116,22 @@ def running_cpu_s(case: Path) -> float | None:
     return None
 
 
+def runner_pid(out: Path) -> int | None:
+    """The pid of the run_studies.py running into OUT (holding its lock), None if there is none."""
+    try:
+        f = open(Path(out) / LOCK_NAME)
+    except OSError:
+        return None
+    with f:
+        try:
+            fcntl.flock(f, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        except BlockingIOError:
+            text = f.read().strip()
+            return int(text) if text.isdigit() else -1
+        fcntl.flock(f, fcntl.LOCK_UN)
+        return None
+
+
 def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, fp_cache: dict) -> RunStatus:
     d = out / "runs" / name
     case = out / "cases" / f"{name}.toml"
@@ -156,12 +175,14 @@ def _g(x, fmt: str = ".4g") -> str:
     return "" if x is None else format(x, fmt)
 
 
-def format_status(rows: list[RunStatus]) -> str:
-    """A count of each state, the finished runs by name, and a Markdown table of the others."""
+def format_status(rows: list[RunStatus], runner: int | None = None) -> str:
+    """A count of each state, the runner holding the folder, the finished runs by name, and a Markdown
+    table of the others."""
     by_state: dict[str, list[RunStatus]] = {}
     for r in rows:
         by_state.setdefault(r.state, []).append(r)
-    lines = [f"{len(rows)} runs: " + ", ".join(f"{len(by_state[s])} {s}" for s in STATES if s in by_state)]
+    lines = [f"{len(rows)} runs: " + ", ".join(f"{len(by_state[s])} {s}" for s in STATES if s in by_state),
+             "- runner: " + ("none" if runner is None else f"run_studies.py pid {runner} is running into this folder")]
     for s in ("done", "summary only", "stale"):
         if s in by_state:
             lines.append(f"- {s} ({STATES[s]}): " + ", ".join(r.name for r in by_state[s]))

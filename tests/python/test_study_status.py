@@ -98,3 +98,32 @@ def test_the_command_line_prints_it(tmp_path):
     n = int(first.split()[0])
     assert n > 1 and first == f"{n} runs: {n} not started"
     assert not out.exists()
+
+
+HOLD = ("import fcntl, os, sys, time\n"
+        "f = open(sys.argv[1], 'a+'); fcntl.flock(f, fcntl.LOCK_EX)\n"
+        "f.write(f'{os.getpid()}\\n'); f.flush(); print('locked', flush=True); time.sleep(60)\n")
+
+
+def test_a_second_runner_into_the_same_folder_stops_at_once(tmp_path):
+    out = tmp_path / "study"
+    out.mkdir()
+    assert status.runner_pid(out) is None
+    holder = subprocess.Popen([sys.executable, "-c", HOLD, str(out / status.LOCK_NAME)], stdout=subprocess.PIPE,
+                              text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        assert status.runner_pid(out) == holder.pid
+        p = subprocess.run(["/usr/bin/python3", str(ROOT / "scripts" / "studies" / "run_studies.py"), "--scale",
+                            "small", "--out", str(out), "--only", "k0", "--cemcd", "/bin/true"],
+                           capture_output=True, text=True)
+        assert p.returncode == 1
+        assert f"another run_studies.py (pid {holder.pid}) is running into {out.resolve()}" in p.stderr
+        assert not (out / "cases").exists()  # nothing written
+        s = subprocess.run(["/usr/bin/python3", str(ROOT / "scripts" / "studies" / "run_studies.py"), "--scale",
+                            "small", "--out", str(out), "--status"], capture_output=True, text=True)
+        assert f"- runner: run_studies.py pid {holder.pid} is running into this folder" in s.stdout
+    finally:
+        holder.kill()
+        holder.wait()
+    assert status.runner_pid(out) is None  # released with its process
