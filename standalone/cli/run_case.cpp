@@ -9,6 +9,7 @@
 #include "cemcd/measure.hpp"
 #include "cemcd/world.hpp"
 #include "checkpoint.hpp"
+#include "dir_lock.hpp"
 #include "observe.hpp"
 #include "profile_output.hpp"
 #include "stage_context.hpp"
@@ -138,6 +139,7 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
   CreatedDir dir{out_dir};
   dir.created = !fs::exists(out_dir);
   fs::create_directories(out_dir);
+  const DirLock lock(out_dir);  // before anything in the folder changes; held to the end of the run
   const bool profile = has_shear_stage(def);
   std::optional<RunFiles> files_holder;
   if (options.resume) {

@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "cli_support.hpp"
 
 namespace cemcd::test {
@@ -250,6 +254,36 @@ TEST(cli_bad_input, ExistingOutputFolderLeftAsItWas) {
   EXPECT_EQ(r.err_lines().size(), 1u) << r.err;
   EXPECT_EQ(entries(tmp / "out"), std::vector<std::string>{"bodies.csv"});
   EXPECT_EQ(read_text(tmp / "out" / "bodies.csv"), "old results\n");
+}
+
+// An output folder another cemcd run holds (its lock, taken here as that run
+// would): refused with one line naming --out and the holder's pid, the
+// folder left exactly as it was; once released, the same command runs and
+// leaves no lock file behind.
+TEST(cli_bad_input, OutputFolderInUseByAnotherRun) {
+  TempDir tmp;
+  write_text(tmp / "case.toml", valid_case());
+  std::filesystem::create_directory(tmp / "out");
+  write_text(tmp / "out" / "series.csv", "the other run's rows\n");
+  const std::string lock_file = (tmp / "out" / ".cemcd.lock").string();
+  const int fd = open(lock_file.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string pid = std::to_string(getpid());
+  ASSERT_EQ(write(fd, pid.data(), pid.size()), static_cast<ssize_t>(pid.size()));
+  const std::vector<std::string> args = {"run", (tmp / "case.toml").string(), "--out", (tmp / "out").string()};
+  const RunResult r = run_cemcd(args, tmp.path());
+  EXPECT_EQ(r.status, 2) << r.err;
+  ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("--out.*in use by another cemcd run \\(pid " + pid + "\\)")))
+      << r.err;
+  EXPECT_EQ(entries(tmp / "out"), (std::vector<std::string>{".cemcd.lock", "series.csv"}));
+  EXPECT_EQ(read_text(tmp / "out" / "series.csv"), "the other run's rows\n");
+  close(fd);  // released, as when the other run ends (or is killed: the file stays, unlocked)
+  const RunResult again = run_cemcd(args, tmp.path());
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_FALSE(std::filesystem::exists(tmp / "out" / ".cemcd.lock"));
+  EXPECT_TRUE(std::filesystem::exists(tmp / "out" / "summary.json"));
 }
 
 // --- the protocol: [sample], law tables, protocol stages ---
