@@ -21,11 +21,14 @@ from pathlib import Path
 import results_io
 
 # Columns of the last series row shown for a run in progress (series.csv names).
-ROW_COLUMNS = ("p_star", "q_star", "void_ratio", "kappa", "band_thickness_d")
+# The series reaches the file at each checkpoint (cli/streamed_file.hpp), so the last row can lag the
+# progress line by up to checkpoint_every steps: its gamma is shown with it.
+ROW_COLUMNS = ("gamma", "p_star", "q_star", "void_ratio", "kappa", "band_thickness_d")
 PROGRESS_PREFIX = "cemcd: stage "  # cemcd's progress line (cli/progress.cpp); shown without its "cemcd: "
 LOG_TAIL_BYTES = 16384  # the progress lines are ~150 bytes: the last one is in here
 # run_studies.py holds an exclusive flock on OUT/LOCK_NAME while it runs, with its pid in it.
 LOCK_NAME = ".run_studies.lock"
+CEMCD_LOCK_NAME = ".cemcd.lock"  # `cemcd run` holds DIR/.cemcd.lock likewise (standalone/cli/dir_lock.hpp)
 
 
 STATES = {
@@ -33,7 +36,7 @@ STATES = {
     "summary only": ("a committed summary.json without its series.csv (a clone): the runner runs it again, "
                      "unless --keep-summaries"),
     "stale": "results of another case or sample: the runner runs it again",
-    "running": "a cemcd process is running it",
+    "running": "a cemcd process is running it (holding its folder's lock, or with its case in its command line)",
     "stopped": "stopped with a checkpoint: the runner continues it (--resume)",
     "not started": "",
 }
@@ -95,31 +98,11 @@ def last_series_row(path: Path) -> dict:
     return {}
 
 
-def running_cpu_s(case: Path) -> float | None:
-    """CPU time (s) of a live `cemcd run CASE` process, None if there is none (Linux /proc)."""
-    case_s = str(case.resolve())
+def lock_holder(lock: Path) -> int | None:
+    """The pid written in a lock file that a live process holds (flock), None if it is not held; -1 if held
+    without a readable pid. Opening the file for reading and a shared try-lock change nothing."""
     try:
-        pids = [p for p in os.listdir("/proc") if p.isdigit()]
-    except OSError:
-        return None
-    for pid in pids:
-        try:
-            args = Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0")
-            if b"run" not in args or case_s.encode() not in args:
-                continue
-            stat = Path(f"/proc/{pid}/stat").read_text()
-        except OSError:
-            continue
-        fields = stat[stat.rindex(")") + 2:].split()  # after "pid (comm) "
-        utime, stime = int(fields[11]), int(fields[12])
-        return (utime + stime) / os.sysconf("SC_CLK_TCK")
-    return None
-
-
-def runner_pid(out: Path) -> int | None:
-    """The pid of the run_studies.py running into OUT (holding its lock), None if there is none."""
-    try:
-        f = open(Path(out) / LOCK_NAME)
+        f = open(lock)
     except OSError:
         return None
     with f:
@@ -132,6 +115,47 @@ def runner_pid(out: Path) -> int | None:
         return None
 
 
+def runner_pid(out: Path) -> int | None:
+    """The pid of the run_studies.py running into OUT (holding its lock), None if there is none."""
+    return lock_holder(Path(out) / LOCK_NAME)
+
+
+def cpu_s_of(pid: int) -> float | None:
+    """CPU time (s) of a live process (Linux /proc), None if it is gone."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = stat[stat.rindex(")") + 2:].split()  # after "pid (comm) "
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def running_cpu_s(case: Path, run_dir: Path) -> float | None:
+    """CPU time (s) of a live cemcd run of the case, None if there is none: the process holding the run
+    folder's lock (cemcd's DIR/.cemcd.lock), or one with `run CASE` in its command line (the case path
+    resolved, as the runner passes it; a cemcd from before the lock)."""
+    pid = lock_holder(run_dir / CEMCD_LOCK_NAME)
+    if pid is not None and pid > 0:
+        cpu = cpu_s_of(pid)
+        if cpu is not None:
+            return cpu
+    case_s = str(case.resolve()).encode()
+    try:
+        pids = [p for p in os.listdir("/proc") if p.isdigit()]
+    except OSError:
+        return None
+    for p in pids:
+        try:
+            args = Path(f"/proc/{p}/cmdline").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        if b"run" in args and case_s in args:
+            cpu = cpu_s_of(int(p))
+            if cpu is not None:
+                return cpu
+    return None
+
+
 def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, fp_cache: dict) -> RunStatus:
     d = out / "runs" / name
     case = out / "cases" / f"{name}.toml"
@@ -139,7 +163,7 @@ def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, 
         return RunStatus(name, "not started", "no case file yet")
     fp = results_io.fingerprint(out, deps, name, fp_cache)
     stamp = _read(d / "study.fingerprint")
-    cpu_live = running_cpu_s(case)
+    cpu_live = running_cpu_s(case, d)
     if cpu_live is None and (d / "summary.json").exists():
         if not (d / "series.csv").exists():
             return RunStatus(name, "summary only")

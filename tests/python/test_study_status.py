@@ -73,12 +73,12 @@ def test_each_state_and_the_values_of_a_run_in_progress(tmp_path):
     assert s.progress == "stage 2/2 shear: step 20, gamma = 0.2/2.5, t = 2 s, 310 sweeps"
     assert s.cpu_s == 123.4
     # the last complete row, not the one being written
-    assert s.last_row == {"p_star": 0.021, "q_star": 0.0075, "void_ratio": 0.49, "kappa": 0.88,
+    assert s.last_row == {"gamma": 0.2, "p_star": 0.021, "q_star": 0.0075, "void_ratio": 0.49, "kappa": 0.88,
                           "band_thickness_d": 21.5}
     assert 0.0 <= rows["running"].cpu_s < 30.0
     assert text.startswith("6 runs: 1 done, 1 summary only, 1 stale, 1 running, 1 stopped, 1 not started\n")
     assert "| stopped | stopped (continues from its checkpoint) | stage 2/2 shear: step 20" in text
-    assert "| 123 | 0.021 | 0.0075 | 0.49 | 0.88 | 21.5 |" in text
+    assert "| 123 | 0.2 | 0.021 | 0.0075 | 0.49 | 0.88 | 21.5 |" in text
 
 
 def test_a_checkpoint_of_another_case_is_flagged(tmp_path):
@@ -127,3 +127,19 @@ def test_a_second_runner_into_the_same_folder_stops_at_once(tmp_path):
         holder.kill()
         holder.wait()
     assert status.runner_pid(out) is None  # released with its process
+
+
+def test_a_run_holding_its_folder_lock_is_running(tmp_path):
+    # cemcd's DIR/.cemcd.lock, held by a process whose command line does not name the case (started by hand
+    # with a relative path, say)
+    out, names, deps = make_study(tmp_path)
+    lock = out / "runs" / "stopped" / status.CEMCD_LOCK_NAME
+    holder = subprocess.Popen([sys.executable, "-c", HOLD, str(lock)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        r = status.run_status(out, deps, "stopped", {"_partial": {"stopped": {"cpu_s": 100.0}}}, {})
+        assert r.state == "running" and 100.0 <= r.cpu_s < 130.0 and r.note == ""
+    finally:
+        holder.kill()
+        holder.wait()
+    assert status.run_status(out, deps, "stopped", {}, {}).state == "stopped"  # the lock file left, not held
