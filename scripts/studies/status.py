@@ -1,9 +1,9 @@
 """Where a study stands, read off its folder without changing anything
-(`run_studies.py --status`): for each run, done / running / stopped at a
-checkpoint / not started, and for a run in progress its last progress line
-(stage, step, gamma), its CPU time so far and the last row it wrote (p*, q*,
-void ratio, kappa, band thickness), so that a multi-day study can be
-followed without reading its logs.
+(`run_studies.py --status`): for each run one of STATES (done, summary
+only, stale, running, stopped at a checkpoint, not started), and for a run in
+progress its last progress line (stage, step, gamma), its CPU time so far and
+the last row it wrote (gamma, p*, q*, void ratio, kappa, band thickness), so
+that a multi-day study can be followed without reading its logs.
 
 The runs are judged against the case files in OUT/cases (those the last
 invocation wrote and its runs use), by the same fingerprints as the runner.
