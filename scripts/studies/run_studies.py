@@ -132,7 +132,10 @@ class Runner:
         return True
 
     def save_timings(self) -> None:
-        self.timings_path.write_text(json.dumps(self.timings, indent=1, sort_keys=True) + "\n")
+        # whole or not at all (--status may read it meanwhile; a stop must not leave half a file)
+        tmp = self.timings_path.with_suffix(".json.tmp")
+        tmp.write_text(json.dumps(self.timings, indent=1, sort_keys=True) + "\n")
+        os.replace(tmp, self.timings_path)
 
     def run_all(self, runs: list[studies.Run]) -> bool:
         self.running: dict = {}

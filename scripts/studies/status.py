@@ -190,7 +190,10 @@ def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, 
 def study_status(out: Path, names: list[str], deps: dict[str, list[str]]) -> list[RunStatus]:
     out = Path(out)
     timings_path = out / "timings.json"
-    timings = json.loads(timings_path.read_text()) if timings_path.exists() else {}
+    try:
+        timings = json.loads(timings_path.read_text()) if timings_path.exists() else {}
+    except ValueError:  # written by a runner of before its writes were atomic: no CPU times then
+        timings = {}
     cache: dict[str, str] = {}
     return [run_status(out, deps, n, timings, cache) for n in names]
 
