@@ -38,6 +38,7 @@ ROOT = HERE.parent.parent
 sys.path.insert(0, str(HERE))
 
 import results_io  # noqa: E402
+import run_state  # noqa: E402
 import status  # noqa: E402
 import studies  # noqa: E402
 
@@ -64,47 +65,26 @@ class Runner:
         """sha256 of the run's case text and of its sources' fingerprints: what its results depend on."""
         return results_io.fingerprint(self.out, self.deps, name, self._fp)
 
-    def complete(self, name: str) -> bool:
-        """The run's results are all there (a fresh clone has only the committed summaries). With
-        keep_summaries, a summary.json stamped with the run's present fingerprint is enough, unless a
-        selected run that is not done starts from it (that one needs its final state)."""
-        d = self.out / "runs" / name
-        if not (d / "summary.json").exists():
-            return False
-        if (d / "series.csv").exists():
-            return True
-        if not self.keep_summaries or not (d / "study.fingerprint").exists():
-            return False
-        if (d / "study.fingerprint").read_text().strip() != self.fingerprint(name):
-            return False
-        return all(self.done(r) for r in self.dependents.get(name, []))
+    def state(self, name: str) -> str:
+        """The state of the run's results (run_state.results: the judgement --status shares)."""
+        return run_state.results(self.out, self.deps, name, self._fp)
 
     def done(self, name: str) -> bool:
-        d = self.out / "runs" / name
-        summary = d / "summary.json"
-        if not self.complete(name):
-            return False
-        stamp = d / "study.fingerprint"
-        if stamp.exists():
-            return stamp.read_text().strip() == self.fingerprint(name)
-        # A run finished before fingerprints were kept: adopted if its case file is not newer than its
-        # summary and its sources are done and not newer either.
-        t = summary.stat().st_mtime
-        if (self.out / "cases" / f"{name}.toml").stat().st_mtime > t:
-            return False
-        for dep in self.deps.get(name, []):
-            if not self.done(dep) or (self.out / "runs" / dep / "summary.json").stat().st_mtime > t:
-                return False
-        stamp.write_text(self.fingerprint(name) + "\n")
-        return True
+        """The run need not be made: its results are of its present case. A run finished before fingerprints
+        were kept and adopted is stamped here. With keep_summaries, a summary.json stamped with the present
+        fingerprint is enough without its series.csv (a clone has only the committed summaries), unless a
+        selected run that is not done starts from it (that one needs its final state)."""
+        state = self.state(name)
+        if state == run_state.ADOPTABLE:
+            (self.out / "runs" / name / "study.fingerprint").write_text(self.fingerprint(name) + "\n")
+            return True
+        if state == run_state.SUMMARY_ONLY and self.keep_summaries:
+            return all(self.done(r) for r in self.dependents.get(name, []))
+        return state == run_state.DONE
 
     def resumable(self, name: str) -> bool:
         """A checkpoint of this very case and sources (started with the same fingerprint)."""
-        d = self.out / "runs" / name
-        if not (d / "checkpoint.bin").exists():
-            return False
-        started = d / "study.started"
-        return not started.exists() or started.read_text().strip() == self.fingerprint(name)
+        return run_state.checkpoint(self.out, self.deps, name, self._fp) == run_state.RESUMABLE
 
     def start(self, name: str, resume: bool) -> subprocess.Popen:
         d = self.out / "runs" / name
@@ -126,9 +106,10 @@ class Runner:
 
     def finished(self, name: str) -> bool:
         """After a run exited 0: its results are complete (then they carry its fingerprint)."""
-        if not self.complete(name):
+        d = self.out / "runs" / name
+        if not ((d / "summary.json").exists() and (d / "series.csv").exists()):
             return False
-        (self.out / "runs" / name / "study.fingerprint").write_text(self.fingerprint(name) + "\n")
+        (d / "study.fingerprint").write_text(self.fingerprint(name) + "\n")
         return True
 
     def save_timings(self) -> None:

@@ -6,7 +6,8 @@ the last row it wrote (gamma, p*, q*, void ratio, kappa, band thickness), so
 that a multi-day study can be followed without reading its logs.
 
 The runs are judged against the case files in OUT/cases (those the last
-invocation wrote and its runs use), by the same fingerprints as the runner.
+invocation wrote and its runs use), by the runner's own judgement
+(run_state.py), so that what it says is what the runner will do.
 """
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import results_io
+import run_state
 
 # Columns of the last series row shown for a run in progress (series.csv names).
 # The series reaches the file at each checkpoint (cli/streamed_file.hpp), so the last row can lag the
@@ -50,13 +51,6 @@ class RunStatus:
     progress: str = ""          # the last progress line, without its "cemcd: " prefix
     cpu_s: float | None = None  # CPU time spent on it so far (finished: in all)
     last_row: dict = field(default_factory=dict)  # ROW_COLUMNS of the last series row (in progress)
-
-
-def _read(path: Path) -> str | None:
-    try:
-        return path.read_text().strip()
-    except OSError:
-        return None
 
 
 def last_progress_line(log: Path) -> str:
@@ -161,26 +155,27 @@ def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, 
     case = out / "cases" / f"{name}.toml"
     if not case.exists():
         return RunStatus(name, "not started", "no case file yet")
-    fp = results_io.fingerprint(out, deps, name, fp_cache)
-    stamp = _read(d / "study.fingerprint")
     cpu_live = running_cpu_s(case, d)
-    if cpu_live is None and (d / "summary.json").exists():
-        if not (d / "series.csv").exists():
-            return RunStatus(name, "summary only")
-        if stamp is None or stamp == fp:
-            return RunStatus(name, "done", "" if stamp else "from before fingerprints",
+    if cpu_live is None:
+        results = run_state.results(out, deps, name, fp_cache)
+        if results in (run_state.DONE, run_state.ADOPTABLE):
+            return RunStatus(name, "done", "" if results == run_state.DONE else "from before fingerprints",
                              cpu_s=timings.get(name, {}).get("cpu_s"))
-        return RunStatus(name, "stale")
-    started = _read(d / "study.started")
-    has_checkpoint = (d / "checkpoint.bin").exists()
-    if cpu_live is None and not has_checkpoint:
+        if results == run_state.SUMMARY_ONLY:
+            return RunStatus(name, "summary only")
+        if results == run_state.UNSTAMPED:
+            return RunStatus(name, "summary only", "without its fingerprint: run again even with --keep-summaries")
+        if results == run_state.STALE:
+            return RunStatus(name, "stale")
+    checkpoint = run_state.checkpoint(out, deps, name, fp_cache)
+    if cpu_live is None and checkpoint == run_state.NO_CHECKPOINT:
         return RunStatus(name, "not started")
     prev = timings.get("_partial", {}).get(name, {}).get("cpu_s", 0.0)
     st = RunStatus(name, "running" if cpu_live is not None else "stopped",
                    progress=last_progress_line(out / "logs" / f"{name}.log"),
                    cpu_s=prev + (cpu_live or 0.0),
                    last_row=last_series_row(d / "series.csv.tmp"))
-    if cpu_live is None and started is not None and started != fp:
+    if cpu_live is None and checkpoint == run_state.OTHER_CASE:
         st.note = "its checkpoint is of another case or sample (it will start afresh)"
     elif cpu_live is None:
         st.note = "continues from its checkpoint"

@@ -121,3 +121,29 @@ def test_keep_summaries_runs_only_what_is_missing_or_changed(tmp_path):
     (out / "runs" / "other" / "series.csv").unlink()
     (out / "runs" / "other" / "study.fingerprint").unlink()
     assert run_keeping(tmp_path, fake, out, runs, deps) == ["other"]
+
+
+def test_status_says_what_the_runner_will_do(tmp_path):
+    # --status and the runner share one judgement (run_state.py): for each run, "done" (or a kept "summary
+    # only") is exactly what the runner skips. The case that once split them: results from before
+    # fingerprints, adopted by the runner only if the case is not newer than the summary.
+    import status
+    fake, out, runs, deps = make_study(tmp_path)
+    run(tmp_path, fake, out, runs, deps)
+    for r in runs:
+        (out / "runs" / r.name / "study.fingerprint").unlink()
+    t = (out / "runs" / "src" / "summary.json").stat().st_mtime
+    os.utime(out / "cases" / "src.toml", (t + 10, t + 10))  # edited after its run
+    states = {s.name: (s.state, s.note) for s in status.study_status(out, [r.name for r in runs], deps)}
+    assert states == {"src": ("stale", ""), "test": ("stale", ""), "other": ("done", "from before fingerprints")}
+    assert not (out / "runs" / "other" / "study.fingerprint").exists()  # --status adopts nothing
+    assert run(tmp_path, fake, out, runs, deps) == ["src", "test"]
+    assert (out / "runs" / "other" / "study.fingerprint").exists()  # the runner adopted it
+    # a clone's summary without series: kept with --keep-summaries only if it carries its fingerprint
+    for r in runs:
+        (out / "runs" / r.name / "series.csv").unlink()
+    (out / "runs" / "other" / "study.fingerprint").unlink()
+    states = {s.name: s for s in status.study_status(out, [r.name for r in runs], deps)}
+    assert {n: s.state for n, s in states.items()} == {n: "summary only" for n in ("src", "test", "other")}
+    assert states["other"].note.startswith("without its fingerprint") and states["src"].note == ""
+    assert run_keeping(tmp_path, fake, out, runs, deps) == ["other"]
