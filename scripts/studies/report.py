@@ -582,6 +582,10 @@ def write_report(out) -> Path:
                   "Continue the study with the same command (`bash scripts/"
                   + ("run_paper_scale.sh" if st.manifest.get("scale") == "paper" else "run_main.sh")
                   + "`): finished runs are skipped, interrupted ones continue from their checkpoint."]
+        if (st.out / "interim" / "steady_shears.png").exists():
+            L.append("The steady shears so far, those in progress drawn to their last checkpoint (not judged here): "
+                     "`interim/steady_shears.png` and `interim/steady_profiles.png` (`scripts/studies/interim.py`; "
+                     "redraw them with it).")
         stale = [n for n in st.runs if st.stale(n) and (st.out / "runs" / n / "summary.json").exists()]
         if stale:
             L.append(f"Not counted and not shown: {len(stale)} runs whose results are of an earlier case (their case "
