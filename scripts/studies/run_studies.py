@@ -3,7 +3,7 @@
 
     run_studies.py --scale small|paper [--jobs 2] [--out results/SCALE] [--only NAME ...]
                    [--cemcd build/standalone/cemcd] [--no-run] [--no-report] [--keep-summaries]
-                   [--status]
+                   [--status] [--interim-every MIN]
 
 Writes the cases under OUT/cases/, runs `cemcd run` for each into OUT/runs/NAME
 (in dependency order, up to --jobs at once), logs each run to OUT/logs/NAME.log,
@@ -17,7 +17,9 @@ with a checkpoint of the same fingerprint is continued with --resume; so
 re-running the same command after an interruption continues the study (with
 --keep-summaries, a committed summary of the present case counts as finished;
 --status shows where each run stands and changes nothing; a second runner
-into the same OUT stops at once). The
+into the same OUT stops at once). While a steady shear runs, OUT/interim/
+(interim.py: the steady shears so far) is redrawn every --interim-every
+minutes (default 30). The
 wall time of every run is kept in OUT/timings.json (a skipped run keeps the
 time it was measured with).
 """
@@ -49,9 +51,12 @@ def log(msg: str) -> None:
 
 class Runner:
     def __init__(self, cemcd: Path, out: Path, jobs: int, deps: dict[str, list[str]] | None = None,
-                 keep_summaries: bool = False):
+                 keep_summaries: bool = False, interim_every_s: float = 0.0):
         self.cemcd, self.out, self.jobs = cemcd, out, jobs
         self.keep_summaries = keep_summaries
+        # While a steady shear runs, OUT/interim/ is redrawn this often (s; 0: never): see redraw_interim.
+        self.interim_every_s = interim_every_s
+        self._interim_at = time.time()
         self.dependents: dict[str, list[str]] = {}  # run name -> the selected runs that start from it
         self.deps = deps or {}  # run name -> the runs it starts from (all runs of the study, selected or not)
         self.timings_path = out / "timings.json"
@@ -112,6 +117,22 @@ class Runner:
         (d / "study.fingerprint").write_text(self.fingerprint(name) + "\n")
         return True
 
+    def redraw_interim(self, running: dict, studies_of: dict[str, str]) -> None:
+        """Every interim_every_s while a steady shear runs, redraw OUT/interim/ (interim.py: the steady shears
+        so far, those in progress to their last checkpoint), so that a study of days can be looked at without
+        a command. A drawing that fails is logged and the study goes on."""
+        if self.interim_every_s <= 0 or time.time() - self._interim_at < self.interim_every_s:
+            return
+        if not any(studies_of.get(n) == "steady" for n in running):
+            return
+        self._interim_at = time.time()
+        try:
+            import interim
+            interim.make(self.out)
+            log(f"interim figures redrawn: {self.out / 'interim' / 'steady_shears.png'}")
+        except Exception as e:  # a figure must not stop the runs
+            log(f"note  interim figures not drawn: {type(e).__name__}: {e}")
+
     def save_timings(self) -> None:
         # whole or not at all (--status may read it meanwhile; a stop must not leave half a file)
         tmp = self.timings_path.with_suffix(".json.tmp")
@@ -142,6 +163,7 @@ class Runner:
 
     def _run_all(self, runs: list[studies.Run]) -> bool:
         names = {r.name for r in runs}
+        studies_of = {r.name: r.study for r in runs}
         pending = [r for r in runs]
         running: dict[str, tuple[subprocess.Popen, float, bool]] = self.running
         failed: set[str] = set()
@@ -178,6 +200,7 @@ class Runner:
                 log(f"start {r.name}{' (--resume)' if resume else ''}  [{len(running)} running, "
                     f"{len(pending)} waiting]")
             time.sleep(0.5)
+            self.redraw_interim(running, studies_of)
             for name, (p, t0, resume) in list(running.items()):
                 pid, status, ru = os.wait4(p.pid, os.WNOHANG)  # the child's own CPU time too
                 if pid == 0:
@@ -258,6 +281,9 @@ def main(argv=None) -> int:
                     help="count a run whose summary.json carries its present fingerprint as done even without its "
                          "series.csv (a clone, or a folder whose series were not kept): it is not run again unless a "
                          "run to be made starts from it")
+    ap.add_argument("--interim-every", type=float, default=30.0, metavar="MIN",
+                    help="while a steady shear runs, redraw OUT/interim/ (the steady shears so far: interim.py) every "
+                         "MIN minutes; 0: never (default 30)")
     ap.add_argument("--status", action="store_true",
                     help="only print where the (selected) runs stand: done, running, stopped at a checkpoint or "
                          "not started, with the last progress line, CPU time and last row of those in progress; "
@@ -286,7 +312,7 @@ def main(argv=None) -> int:
         t0 = time.time()
         try:
             ok = Runner(a.cemcd, out, a.jobs, {r.name: r.deps for r in all_runs},
-                        keep_summaries=a.keep_summaries).run_all(runs)
+                        keep_summaries=a.keep_summaries, interim_every_s=60.0 * a.interim_every).run_all(runs)
         except KeyboardInterrupt:  # the runs are stopped and their time kept (run_all)
             return 130
         log(f"runs finished in {time.time() - t0:.1f} s")

@@ -147,3 +147,33 @@ def test_status_says_what_the_runner_will_do(tmp_path):
     assert {n: s.state for n, s in states.items()} == {n: "summary only" for n in ("src", "test", "other")}
     assert states["other"].note.startswith("without its fingerprint") and states["src"].note == ""
     assert run_keeping(tmp_path, fake, out, runs, deps) == ["other"]
+
+
+SLOW_FAKE = FAKE.replace("mkdir -p", "sleep 1.5\nmkdir -p")
+
+
+def test_interim_figures_are_redrawn_while_a_steady_shear_runs(tmp_path, capsys):
+    import json
+    fake, out, runs, deps = make_study(tmp_path)
+    fake.write_text(SLOW_FAKE)
+    runs = [studies.Run("src", "samples", {}), studies.Run("test", "steady", {}, ["src"]),
+            studies.Run("other", "k0", {})]
+    # no study.json yet: the drawing fails, is logged, and the runs go on
+    assert Runner(fake, out, 2, deps, interim_every_s=0.2).run_all(runs)
+    assert "interim figures not drawn" in capsys.readouterr().out
+    assert not (out / "interim").exists()
+    (out / "study.json").write_text(json.dumps({"scale": "small", "runs": [
+        {"name": r.name, "study": r.study, "deps": r.deps, "meta": {"material": "cem", "sigma_star": 0.02}}
+        for r in runs]}))
+    (out / "cases" / "test.toml").write_text("# test\nx = 22\n")  # so that the steady shear runs again
+    assert Runner(fake, out, 2, deps, interim_every_s=0.2).run_all(runs)
+    assert "interim figures redrawn" in capsys.readouterr().out
+    assert (out / "interim" / "steady_shears.png").stat().st_size > 1000
+    # never while no steady shear runs, nor with 0
+    (out / "interim" / "steady_shears.png").unlink()
+    (out / "cases" / "other.toml").write_text("# other\nx = 23\n")
+    assert Runner(fake, out, 2, deps, interim_every_s=0.2).run_all(runs)
+    (out / "cases" / "test.toml").write_text("# test\nx = 24\n")
+    assert Runner(fake, out, 2, deps, interim_every_s=0.0).run_all(runs)
+    assert not (out / "interim" / "steady_shears.png").exists()
+    assert calls(tmp_path) == ["other", "other", "src", "test", "test", "test"]
