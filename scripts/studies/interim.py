@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from results_io import Study, write_csv  # noqa: E402
+from results_io import Study, _num, write_csv  # noqa: E402
 
 CURVE_COLUMNS = ["gamma", "p_star", "q_star", "V_over_V0", "void_ratio", "kappa", "band_kappa",
                  "band_thickness_d", "band_void_ratio"]
@@ -48,13 +48,6 @@ def complete_rows(path: Path) -> list[dict]:
     return [r for r in rows if None not in r.values()]
 
 
-def _f(x) -> float:
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        return float("nan")
-
-
 def run_curves(st: Study, name: str) -> tuple[str, list[list[float]]]:
     """(state, rows of CURVE_COLUMNS over the shear) of a steady run: 'done' from its results, 'in progress'
     from the series it has flushed, '' if it has neither."""
@@ -72,11 +65,11 @@ def run_curves(st: Study, name: str) -> tuple[str, list[list[float]]]:
     shear = [r for r in rows if r["stage"] == "shear"]
     if not shear:
         return "", []
-    y0 = _f(confine[-1]["y_wall"]) if confine else _f(shear[0]["y_wall"])
+    y0 = _num(confine[-1]["y_wall"]) if confine else _num(shear[0]["y_wall"])
     out = []
     for r in shear:
-        v = {k: _f(r.get(k)) for k in CURVE_COLUMNS}
-        v["V_over_V0"] = _f(r["y_wall"]) / y0
+        v = {k: _num(r.get(k)) for k in CURVE_COLUMNS}
+        v["V_over_V0"] = _num(r["y_wall"]) / y0
         out.append([v[k] for k in CURVE_COLUMNS])
     return "in progress", out
 
@@ -93,11 +86,11 @@ def run_profile(st: Study, name: str, state: str) -> tuple[float, list[list[floa
         return float("nan"), []
     by_gamma: dict[float, list[dict]] = {}
     for r in rows:
-        by_gamma.setdefault(_f(r["gamma"]), []).append(r)
+        by_gamma.setdefault(_num(r["gamma"]), []).append(r)
     for g in sorted(by_gamma, reverse=True):  # the last one reaching the top wall: whole
         last = by_gamma[g]
         if profile_is_whole(last):
-            return g, [[_f(r[k]) for k in PROFILE_COLUMNS] for r in last]
+            return g, [[_num(r[k]) for k in PROFILE_COLUMNS] for r in last]
     return float("nan"), []
 
 
@@ -105,8 +98,8 @@ def profile_is_whole(layers: list[dict]) -> bool:
     """A profile's layers go from y = 0 to the top wall: the top of its last layer is at y_wall (read off a
     layer: y_wall = its mid-height / y_over_ywall). One cut by a flush stops short of it."""
     r0 = layers[0]
-    y_wall = 0.5 * (_f(r0["y_lo"]) + _f(r0["y_hi"])) / _f(r0["y_over_ywall"])
-    return max(_f(r["y_hi"]) for r in layers) >= y_wall * (1 - 1e-9)
+    y_wall = 0.5 * (_num(r0["y_lo"]) + _num(r0["y_hi"])) / _num(r0["y_over_ywall"])
+    return max(_num(r["y_hi"]) for r in layers) >= y_wall * (1 - 1e-9)
 
 
 def label(st: Study, name: str, state: str, gamma_last: float) -> str:
