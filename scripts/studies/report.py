@@ -225,6 +225,35 @@ def section_fig11_12(st, R, L):
     L.append(f"- cohesionless steady-state Coulomb line drawn: q*/p* = {f(M)} (from the cohesionless steady run(s)).")
 
 
+# "Initially rises to a peak" (Sec. IV B 1): the largest q* over the first STEADY_EARLY_GAMMA of a steady
+# shear, the range of the yield tests, whose peaks come at eps_q ~1e-4 to 5e-3. The largest q* of the whole
+# shear (cemcd's peak_q_star) can be a fluctuation of the plateau, late in the shear.
+STEADY_EARLY_GAMMA = 0.05
+# The 10-90 % rule gives H = the sample height for a linear (homogeneous) profile; a band is localized when
+# it is thinner than this fraction of the sample (the paper's at sigma* = 0.02: ~10-20 <d> of 60 or more).
+LOCALIZED_FRACTION = 0.75
+
+
+def early_peak(st, name: str) -> tuple[float, float, float]:
+    """(largest q* at gamma <= STEADY_EARLY_GAMMA, its gamma, the gamma between rows) of a steady shear's
+    series (nan without one)."""
+    s = st.series(name, "shear")
+    if not s or not len(s.get("gamma", [])):
+        return nan, nan, nan
+    g, q = s["gamma"], s["q_star"]
+    k = np.nonzero((g <= STEADY_EARLY_GAMMA) & np.isfinite(q))[0]
+    if not len(k):
+        return nan, nan, nan
+    i = k[np.argmax(q[k])]
+    return float(q[i]), float(g[i]), float(np.median(np.diff(g))) if len(g) > 1 else nan
+
+
+def sample_height_d(st, name: str) -> float:
+    """The sample's height at the end of the shear in mean diameters (y_wall / layer_height; nan if unknown)."""
+    y = st.value(name, "shear", "y_wall")
+    return y / st.value(name, "shear", "layer_height") if y == y else nan
+
+
 def section_fig13_18(st, R, L):
     _fig(L, "fig13_steady_state", "Fig. 13: steady-state tests (q*, p*, V/V0 against gamma)")
     h16, rows16 = plots.data_fig16(st)
@@ -244,10 +273,22 @@ def section_fig13_18(st, R, L):
             L.append(f"| {r[2]:g}{' (cohesionless)' if r[1] == 'coh' else ''} | {f(r[9])} | {f(r[8])} | {f(r[7])} | "
                      f"{f(r[6])} | {f(r[11])} | {f(r[10])} | {f(r[3])} | {f(r[5])} | {f(r[4])} |")
         peaks = [(r[2], r[9] / r[8] if r[8] else nan) for r in cem]
-        L.append("- peak / steady q*: " + ", ".join(f"sigma* {a:g}: {f(b)}" for a, b in peaks) + ".")
-        low = [b for a, b in peaks if a <= 0.15]
-        _verdict(L, all(b > 1.1 for b in low) if low else None,
-                 "a peak above the residual strength (ratio > 1.1) at sigma* <= 0.15.")
+        L.append("- largest q* of the whole shear (the table's peak q*) / steady q*: " +
+                 ", ".join(f"sigma* {a:g}: {f(b)} (at gamma {f(st.value(r[0], 'shear', 'peak_gamma'))})"
+                           for (a, b), r in zip(peaks, cem)) + ".")
+        early = [(r[2], *early_peak(st, r[0]), r[8]) for r in cem]
+        L.append(f"- initial peak: the largest q* at gamma <= {STEADY_EARLY_GAMMA:g} / steady q*: " +
+                 ", ".join(f"sigma* {s:g}: {f(q / qs if qs else nan)} (q* {f(q)} at gamma {f(g)})"
+                           for s, q, g, _, qs in early) +
+                 (f"; the series has a row every gamma ~{f(early[0][3])}, so a peak narrower than that (the "
+                  "yield tests') is not seen here." if early and early[0][3] == early[0][3] else "."))
+        low = [q / qs if qs else nan for s, q, g, _, qs in early if s <= 0.15]
+        _verdict(L, (all(x > 1.1 for x in low) if all(x == x for x in low) else None) if low else None,
+                 "an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15.")
+        high = [q / qs if qs else nan for s, q, g, _, qs in early if s > 0.15]
+        if high:
+            _verdict(L, all(x <= 1.1 for x in high) if all(x == x for x in high) else None,
+                     "no initial peak (ratio <= 1.1) at sigma* > 0.15 (damaged in confinement).")
         vol = [(r[2], r[10]) for r in cem]
         _verdict(L, all(b[1] <= a[1] + 1e-3 for a, b in zip(vol, vol[1:])) if len(vol) >= 2 else None,
                  "steady void ratio (volume) larger at lower sigma*: " + ", ".join(f"{f(b)} at {a:g}" for a, b in vol)
@@ -266,6 +307,17 @@ def section_fig13_18(st, R, L):
 
     _fig(L, "fig15_profiles", "Fig. 15: displacement profiles")
     L.append(f"- paper: {R.quote('band_localized_low_sigma')}; {R.quote('band_homogeneous_high_sigma')}.")
+    if cem:
+        frac = {r[2]: r[3] / sample_height_d(st, r[0]) for r in cem}
+        L.append("- here, the band over the sample's height at the end (H / height; localized below "
+                 f"{LOCALIZED_FRACTION:g}): " + ", ".join(f"{f(x)} at sigma* = {s:g}" for s, x in frac.items()) + ".")
+        for ref_id, localized in (("band_localized_low_sigma", True), ("band_homogeneous_high_sigma", False)):
+            sig = [s for s in R.d[ref_id]["conditions"]["sigma_star"] if s in frac]
+            if sig:
+                ok = all((frac[s] < LOCALIZED_FRACTION) == localized for s in sig)
+                _verdict(L, ok if all(frac[s] == frac[s] for s in sig) else None,
+                         f"{'localized' if localized else 'homogeneous'} at sigma* = "
+                         + ", ".join(f"{s:g} (H / height {f(frac[s])})" for s in sig) + ".")
     _fig(L, "fig16_band_thickness", "Fig. 16: band thickness H/<d> and inertia number")
     L.append(f"- paper: H/<d> ~ {R.value('band_thickness_min')} as sigma* -> 0, growing linearly with sigma* up to "
              f"the sample thickness ({R.value('band_thickness_max')} <d>); I = {R.value('inertia_number_at_0p02')} "
@@ -274,10 +326,7 @@ def section_fig13_18(st, R, L):
     if cem:
         H = {r[2]: r[3] for r in cem}
         I = {r[2]: r[4] for r in cem}
-        hs = []
-        for r in cem:
-            y = st.value(r[0], "shear", "y_wall")
-            hs.append(y / st.value(r[0], "shear", "layer_height") if y == y else nan)
+        hs = [sample_height_d(st, r[0]) for r in cem]
         L.append("- here: " + ", ".join(f"H = {f(H[s])} <d> (sample {f(t)} <d>), I = {f(I[s])} at sigma* = {s:g}"
                                         for s, t in zip(H, hs)) + ".")
         Hi = {r[2]: (r[12], r[13]) for r in cem}

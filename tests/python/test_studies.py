@@ -191,6 +191,51 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     assert "the yield tests' dt" in text
 
 
+def _steady_shape(out: Path, name: str, q_of_gamma, band_d: float, steady_q: float):
+    """Rewrite a fake steady shear: q*(gamma) every 0.005 of gamma to 1, its steady q* and band thickness."""
+    d = out / "runs" / name
+    lines = ["step,time,stage,gamma,p_star,q_star,eps_p,eps_q,void_ratio,y_wall,kappa"]
+    for k in range(1, 201):
+        g = 0.005 * k
+        lines.append(f"{k},{k},shear,{g},0.05,{q_of_gamma(g)},0,{g},0.3,0.25,0.5")
+    (d / "series.csv").write_text("\n".join(lines) + "\n")
+    summ = json.loads((d / "summary.json").read_text())
+    shear = summ["stages"][-1]
+    shear["steady_q_star"]["value"] = steady_q
+    shear["band_thickness_d"]["value"] = band_d
+    (d / "summary.json").write_text(json.dumps(summ))
+
+
+def test_steady_verdicts_initial_peak_and_localization(tmp_path):
+    # Fig. 13's peak is the paper's initial one (gamma <= report.STEADY_EARLY_GAMMA), not the largest q* of the
+    # whole shear; Fig. 15's localization is H against the sample's height (25 <d> in the fake study).
+    _fake_study(tmp_path)
+    peak_early = lambda g: 0.03 if abs(g - 0.01) < 1e-9 else (0.04 if abs(g - 0.8) < 1e-9 else 0.01)  # noqa: E731
+    ramp_late = lambda g: 0.03 if abs(g - 0.6) < 1e-9 else min(0.02, 0.005 + 0.1 * g)  # noqa: E731
+    _steady_shape(tmp_path, "steady_cem_s0.02", peak_early, 10.0, 0.01)   # localized: 0.4 of the height
+    _steady_shape(tmp_path, "steady_cem_s0.08", ramp_late, 22.0, 0.02)    # 0.88: homogeneous
+    for n in ("steady_cem_s0.15", "steady_cem_s0.3"):
+        _steady_shape(tmp_path, n, lambda g: 0.02, 24.0, 0.02)
+    st = Study(tmp_path)
+    q, g, dg = report.early_peak(st, "steady_cem_s0.02")
+    assert (q, g, dg) == (0.03, 0.01, pytest.approx(0.005))
+    assert report.early_peak(st, "steady_cem_s0.08")[0] == pytest.approx(0.01)
+    assert report.sample_height_d(st, "steady_cem_s0.02") == pytest.approx(25.0)
+    text = report.write_report(tmp_path).read_text()
+    # At 0.08 the largest q* (0.03 at gamma 0.6) is 1.5 x the steady q*, but there is no initial peak.
+    assert "**does not agree**: an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15." in text
+    assert "sigma* 0.02: 3 (q* 0.03 at gamma 0.01)" in text and "sigma* 0.08: 0.5 (q* 0.01" in text
+    assert "**agrees**: no initial peak (ratio <= 1.1) at sigma* > 0.15" in text
+    assert "**does not agree**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.88)." in text
+    assert "**agrees**: homogeneous at sigma* = 0.15 (H / height 0.96), 0.3 (H / height 0.96)." in text
+    # With an initial peak at 0.08 and 0.15 and a thin band at 0.08 too, both verdicts turn.
+    _steady_shape(tmp_path, "steady_cem_s0.08", peak_early, 12.0, 0.01)
+    _steady_shape(tmp_path, "steady_cem_s0.15", peak_early, 24.0, 0.01)
+    text = report.write_report(tmp_path).read_text()
+    assert "**agrees**: an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15." in text
+    assert "**agrees**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.48)." in text
+
+
 def test_band_rule_and_incremental_band(tmp_path):
     # cemcd's 10-90 % rule on a linear ramp over [0.4, 0.6]: exactly its width.
     y = np.linspace(0.005, 0.995, 100)
