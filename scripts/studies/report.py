@@ -394,6 +394,10 @@ def section_fig13_18(st, R, L):
         L.append("- here kappa in the band (first row -> end): " +
                  ", ".join(f"sigma* {a:g}: {f(b)} -> {f(c)}" for a, b, c in ends) + ".")
         _verdict(L, all(c < 0.1 for _, _, c in ends), "kappa in the band below 0.1 at the end.")
+        # Every test starts fully bonded and ends at the same gamma: a faster decay leaves a lower kappa there.
+        _verdict(L, all(b[2] < a[2] for a, b in zip(ends, ends[1:])) if len(ends) >= 2 else None,
+                 "kappa decays faster at higher sigma*: kappa in the band at the end (the same gamma) falls with "
+                 "sigma*: " + ", ".join(f"{f(c)} at {a:g}" for a, _, c in ends) + ".")
 
 
 def section_steady_rupture(st, R, L):

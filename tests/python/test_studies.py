@@ -191,18 +191,19 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     assert "the yield tests' dt" in text
 
 
-def _steady_shape(out: Path, name: str, q_of_gamma, band_d: float, steady_q: float):
+def _steady_shape(out: Path, name: str, q_of_gamma, band_d: float, steady_q: float, band_kappa: float = 0.02):
     """Rewrite a fake steady shear: q*(gamma) every 0.005 of gamma to 1, its steady q* and band thickness."""
     d = out / "runs" / name
-    lines = ["step,time,stage,gamma,p_star,q_star,eps_p,eps_q,void_ratio,y_wall,kappa"]
+    lines = ["step,time,stage,gamma,p_star,q_star,eps_p,eps_q,void_ratio,y_wall,kappa,band_kappa"]
     for k in range(1, 201):
         g = 0.005 * k
-        lines.append(f"{k},{k},shear,{g},0.05,{q_of_gamma(g)},0,{g},0.3,0.25,0.5")
+        lines.append(f"{k},{k},shear,{g},0.05,{q_of_gamma(g)},0,{g},0.3,0.25,0.5,{1 - (1 - band_kappa) * g}")
     (d / "series.csv").write_text("\n".join(lines) + "\n")
     summ = json.loads((d / "summary.json").read_text())
     shear = summ["stages"][-1]
     shear["steady_q_star"]["value"] = steady_q
     shear["band_thickness_d"]["value"] = band_d
+    shear["band_kappa"]["value"] = band_kappa
     (d / "summary.json").write_text(json.dumps(summ))
 
 
@@ -228,12 +229,17 @@ def test_steady_verdicts_initial_peak_and_localization(tmp_path):
     assert "**agrees**: no initial peak (ratio <= 1.1) at sigma* > 0.15" in text
     assert "**does not agree**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.88)." in text
     assert "**agrees**: homogeneous at sigma* = 0.15 (H / height 0.96), 0.3 (H / height 0.96)." in text
+    assert "**does not agree**: kappa decays faster at higher sigma*" in text  # the same band kappa everywhere
     # With an initial peak at 0.08 and 0.15 and a thin band at 0.08 too, both verdicts turn.
-    _steady_shape(tmp_path, "steady_cem_s0.08", peak_early, 12.0, 0.01)
-    _steady_shape(tmp_path, "steady_cem_s0.15", peak_early, 24.0, 0.01)
+    _steady_shape(tmp_path, "steady_cem_s0.02", peak_early, 10.0, 0.01, 0.4)
+    _steady_shape(tmp_path, "steady_cem_s0.08", peak_early, 12.0, 0.01, 0.3)
+    _steady_shape(tmp_path, "steady_cem_s0.15", peak_early, 24.0, 0.01, 0.2)
+    _steady_shape(tmp_path, "steady_cem_s0.3", lambda g: 0.02, 24.0, 0.02, 0.1)
     text = report.write_report(tmp_path).read_text()
     assert "**agrees**: an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15." in text
     assert "**agrees**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.48)." in text
+    assert ("**agrees**: kappa decays faster at higher sigma*: kappa in the band at the end (the same gamma) falls "
+            "with sigma*: 0.4 at 0.02, 0.3 at 0.08, 0.2 at 0.15, 0.1 at 0.3.") in text
 
 
 def test_band_rule_and_incremental_band(tmp_path):
