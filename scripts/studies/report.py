@@ -52,6 +52,14 @@ def _verdict(lines, ok, text):
     lines.append(f"- {tag}: {text}")
 
 
+def _holds_for_all(values, test):
+    """Whether `test` holds for every value, as a verdict: None (not decidable) when there is none or one
+    is nan (a run without the series it needs)."""
+    if not values or any(math.isnan(v) for v in values):
+        return None
+    return all(test(v) for v in values)
+
+
 def section_fig08(st, R, L):
     _fig(L, "fig08_void_ratio", "Fig. 8: void ratio after densification")
     h, rows = plots.data_fig08(st)
@@ -283,11 +291,11 @@ def section_fig13_18(st, R, L):
                  (f"; the series has a row every gamma ~{f(early[0][3])}, so a peak narrower than that (the "
                   "yield tests') is not seen here." if early and early[0][3] == early[0][3] else "."))
         low = [q / qs if qs else nan for s, q, g, _, qs in early if s <= 0.15]
-        _verdict(L, (all(x > 1.1 for x in low) if all(x == x for x in low) else None) if low else None,
+        _verdict(L, _holds_for_all(low, lambda x: x > 1.1),
                  "an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15.")
         high = [q / qs if qs else nan for s, q, g, _, qs in early if s > 0.15]
         if high:
-            _verdict(L, all(x <= 1.1 for x in high) if all(x == x for x in high) else None,
+            _verdict(L, _holds_for_all(high, lambda x: x <= 1.1),
                      "no initial peak (ratio <= 1.1) at sigma* > 0.15 (damaged in confinement).")
         vol = [(r[2], r[10]) for r in cem]
         _verdict(L, all(b[1] <= a[1] + 1e-3 for a, b in zip(vol, vol[1:])) if len(vol) >= 2 else None,

@@ -29,6 +29,11 @@ NO_CHECKPOINT = "none"
 RESUMABLE = "resumable"        # of this very case and sources (started with the present fingerprint)
 OTHER_CASE = "other case"      # of another case or sample: the runner starts the run afresh
 
+# What continuing a stopped run needs (cemcd run --resume, cli/run_case.cpp, and the runner): the
+# checkpoint, the series and profile streamed so far (truncated to the checkpoint's length on resume),
+# and the fingerprint the run started with. Everything else in the folder is remade or not needed.
+RESUME_FILES = ("checkpoint.bin", "series.csv.tmp", "profile.csv.tmp", "study.started")
+
 
 def _read(path: Path) -> str | None:
     try:
@@ -74,3 +79,14 @@ def checkpoint(out: Path, deps: dict[str, list[str]], name: str, cache: dict[str
     if started is None or started == results_io.fingerprint(out, deps, name, cache):
         return RESUMABLE
     return OTHER_CASE
+
+
+def resume_files(out: Path, deps: dict[str, list[str]], name: str, cache: dict[str, str]) -> list[Path]:
+    """The files that continue run `name` (RESUME_FILES that exist), if it is stopped with a checkpoint of
+    its present case and not finished; else none. Kept (e.g. committed) with the study's summaries, they let
+    a fresh clone continue a run of days where it stopped: the runner remakes its sample first (the sample
+    chain is deterministic) and resumes it."""
+    if checkpoint(out, deps, name, cache) != RESUMABLE or results(out, deps, name, cache) == DONE:
+        return []
+    d = Path(out) / "runs" / name
+    return [d / f for f in RESUME_FILES if (d / f).exists()]

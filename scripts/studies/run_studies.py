@@ -288,10 +288,20 @@ def main(argv=None) -> int:
                     help="only print where the (selected) runs stand: done, running, stopped at a checkpoint or "
                          "not started, with the last progress line, CPU time and last row of those in progress; "
                          "changes nothing")
+    ap.add_argument("--resume-files", action="store_true",
+                    help="only print, one per line, the files that continue the (selected) runs stopped with a "
+                         "checkpoint (run_state.RESUME_FILES), e.g. to commit them: a fresh clone then continues "
+                         "those runs where they stopped; changes nothing")
     a = ap.parse_args(argv)
     out = (a.out or ROOT / "results" / a.scale).resolve()
     all_runs = studies.build_runs(a.scale)
     runs = studies.select(all_runs, a.only)
+    if a.resume_files:
+        deps, cache = {r.name: r.deps for r in all_runs}, {}
+        for r in runs:
+            for path in run_state.resume_files(out, deps, r.name, cache):
+                print(path)
+        return 0
     if a.status:
         print(status.format_status(status.study_status(out, [r.name for r in runs],
                                                        {r.name: r.deps for r in all_runs}),

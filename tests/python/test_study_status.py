@@ -88,6 +88,20 @@ def test_a_checkpoint_of_another_case_is_flagged(tmp_path):
     assert r.state == "stopped" and "another case" in r.note
 
 
+def test_the_files_that_continue_a_stopped_run(tmp_path):
+    # run_studies.py --resume-files: what a clone needs to continue a run where it stopped
+    import run_state
+    out, names, deps = make_study(tmp_path)
+    d = out / "runs" / "stopped"
+    got = {n: run_state.resume_files(out, deps, n, {}) for n in names}
+    assert got["stopped"] == [d / "checkpoint.bin", d / "series.csv.tmp", d / "study.started"]
+    assert all(not v for n, v in got.items() if n != "stopped")  # nothing to continue
+    (d / "profile.csv.tmp").write_text("y,u\n")
+    assert d / "profile.csv.tmp" in run_state.resume_files(out, deps, "stopped", {})
+    (out / "cases" / "stopped.toml").write_text("# stopped, changed\n")  # the checkpoint is of another case
+    assert run_state.resume_files(out, deps, "stopped", {}) == []
+
+
 def test_the_command_line_prints_it(tmp_path):
     # on a folder the runner never wrote: every run of the small study not started, nothing written
     out = tmp_path / "empty"
