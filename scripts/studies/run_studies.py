@@ -296,15 +296,15 @@ def main(argv=None) -> int:
     out = (a.out or ROOT / "results" / a.scale).resolve()
     all_runs = studies.build_runs(a.scale)
     runs = studies.select(all_runs, a.only)
+    deps = {r.name: r.deps for r in all_runs}
     if a.resume_files:
-        deps, cache = {r.name: r.deps for r in all_runs}, {}
+        cache: dict[str, str] = {}
         for r in runs:
             for path in run_state.resume_files(out, deps, r.name, cache):
                 print(path)
         return 0
     if a.status:
-        print(status.format_status(status.study_status(out, [r.name for r in runs],
-                                                       {r.name: r.deps for r in all_runs}),
+        print(status.format_status(status.study_status(out, [r.name for r in runs], deps),
                                    status.runner_pid(out)), end="")
         return 0
     out.mkdir(parents=True, exist_ok=True)
@@ -321,7 +321,7 @@ def main(argv=None) -> int:
             return 1
         t0 = time.time()
         try:
-            ok = Runner(a.cemcd, out, a.jobs, {r.name: r.deps for r in all_runs},
+            ok = Runner(a.cemcd, out, a.jobs, deps,
                         keep_summaries=a.keep_summaries, interim_every_s=60.0 * a.interim_every).run_all(runs)
         except KeyboardInterrupt:  # the runs are stopped and their time kept (run_all)
             return 130
