@@ -44,6 +44,16 @@ def coulomb_slope(st: Study) -> float:
     return mean_std(r)[0]
 
 
+def _coulomb_line(ax, st: Study, p_values, p_least: float, fmt: str, **style) -> None:
+    """The cohesionless steady state q* = M p*, from 0 to the largest finite p* (at least p_least); none
+    without a finished cohesionless steady run."""
+    M = coulomb_slope(st)
+    if math.isnan(M):
+        return
+    pmax = max([p for p in p_values if not math.isnan(p)] + [p_least])
+    ax.plot([0, pmax], [0, M * pmax], fmt, label=f"cohesionless steady state q*/p* = {M:.3f}", **style)
+
+
 def data_fig10(st: Study):
     rows = []
     for mat in ("cem", "coh"):
@@ -360,10 +370,7 @@ def fig12(st, figdir):
         ok = L > 0
         ax.quiver(p[ok], q[ok], (dp / L)[ok] * scale, (dq / L)[ok] * scale, angles="xy", scale_units="xy", scale=1,
                   color="b", width=0.004, label="plastic strain increment (d eps_p, d eps_q)")
-    M = coulomb_slope(st)
-    if not math.isnan(M):
-        pmax = max([r[5] for r in rows] + [0.2])
-        ax.plot([0, pmax], [0, M * pmax], "g--", label=f"cohesionless steady state q*/p* = {M:.3f}")
+    _coulomb_line(ax, st, [r[5] for r in rows], 0.2, "g--")
     ax.set_xlabel("p*")
     ax.set_ylabel("q*")
     ax.set_aspect("equal", adjustable="datalim")
@@ -397,10 +404,7 @@ def fig13_14(st, figdir):
         ax.plot(_col(r, h, "p_star"), _col(r, h, "q_star"), "--" if coh else "-",
                 color="k" if coh else colors[r[0][1]], lw=0.7,
                 label=f"{'cohesionless ' if coh else ''}sigma* = {r[0][1]:g}")
-    M = coulomb_slope(st)
-    if not math.isnan(M):
-        pmax = max([r[5] for r in rows if not math.isnan(r[5])] + [0.1])
-        ax.plot([0, pmax], [0, M * pmax], "g:", lw=1.5, label=f"cohesionless steady state q*/p* = {M:.3f}")
+    _coulomb_line(ax, st, [r[5] for r in rows], 0.1, "g:", lw=1.5)
     ax.set_xlabel("p*")
     ax.set_ylabel("q*")
     ax.set_title("Fig. 14: stress paths of the steady-state tests")
@@ -512,10 +516,8 @@ def fig19(st, figdir):
         e = r[0][-1]
         ax.plot([x[5] for x in r], [x[6] for x in r], "o-", color=colors[d],
                 label=f"densified at sigma* = {d:g}, e = {e:.3f}")
-    M = coulomb_slope(st)
-    if not math.isnan(M) and rows:
-        pmax = max(x[5] for x in rows)
-        ax.plot([0, pmax], [0, M * pmax], "g--", lw=1, label=f"cohesionless steady state q*/p* = {M:.3f}")
+    if rows:
+        _coulomb_line(ax, st, [x[5] for x in rows], 0.0, "g--", lw=1)
     ax.set_xlabel("p* at yield")
     ax.set_ylabel("q* at yield")
     ax.set_title("Fig. 19: yield surfaces vs compactness")

@@ -46,10 +46,25 @@ void print_error(const std::string& what) {
   std::cerr << "cemcd: error: " << line << '\n';
 }
 
+// The exit status of a subcommand: its own, 2 for bad input, 1 for a failure
+// while running; the error on one line.
+template <class Command>
+int exit_status_of(Command&& command) {
+  try {
+    return command();
+  } catch (const cemcd::InputError& e) {
+    print_error(e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    print_error(e.what());
+    return 1;
+  }
+}
+
 int run_command(const std::string& case_path, const std::string& out_dir, const std::vector<std::string>& sets,
                 const cemcd::cli::RunOptions& options) {
   using namespace cemcd::cli;
-  try {
+  return exit_status_of([&] {
     const LoadedCase loaded = load_case(case_path, sets);
     const RunResult result = run_case(loaded, out_dir, std::cerr, options);
     if (result.stopped && result.signal) {
@@ -70,13 +85,7 @@ int run_command(const std::string& case_path, const std::string& out_dir, const 
       std::cerr << "cemcd: done: " << s.steps << " steps in " << result.wall_clock_s
                 << " s (wall clock); results in " << out_dir << '\n';
     return 0;
-  } catch (const cemcd::InputError& e) {
-    print_error(e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    print_error(e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace
@@ -137,16 +146,7 @@ int main(int argc, char** argv) {
     return run_command(case_path, out_dir, sets, run_options);
   }
   if (*bench) {
-    // ---- bench: the lead's run_bench (bench.cpp) ----
-    try {
-      return cemcd::cli::run_bench(bench_options);
-    } catch (const cemcd::InputError& e) {
-      print_error(e.what());
-      return 2;
-    } catch (const std::exception& e) {
-      print_error(e.what());
-      return 1;
-    }
+    return exit_status_of([&] { return cemcd::cli::run_bench(bench_options); });
   }
   return 2;
 }

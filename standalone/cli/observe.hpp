@@ -8,23 +8,13 @@
 #include <cstdint>
 #include <optional>
 
+#include "cemcd/measure.hpp"
 #include "cemcd/world.hpp"
 
 namespace cemcd::cli {
 
-// Sample strains from the top wall, w.r.t. a reference height y_wall0 and the
-// wall's displacement x_wall since the reference: eps_xx = 0,
-// eps_yy = -(y_wall - y_wall0) / y_wall0 (compression positive),
-// gamma = x_wall / y_wall,
-// eps_1,3 = (eps_xx + eps_yy)/2 +- sqrt(((eps_xx - eps_yy)/2)^2 + (gamma/2)^2)
-// (Eq. 15), eps_p = eps_1 + eps_3, eps_q = eps_1 - eps_3. All dimensionless.
-struct WallStrain {
-  double gamma = 0.0;
-  double eps_yy = 0.0;
-  double eps_p = 0.0;
-  double eps_q = 0.0;
-};
-WallStrain wall_strain(double y_wall_m, double y_wall0_m, double x_wall_m);
+// The strains, wall height and stress and the inertia number of a row:
+// cemcd/measure.hpp (wall_strain, sample_height, wall_sigma, inertia_number).
 
 // The reference of the strains and the scales of a row.
 struct ObserveRef {
@@ -80,17 +70,8 @@ struct Observation {
 
 Observation observe(const World& world, const ObserveRef& ref, const LastStep& last);
 
-// Inertia number I = v_wall / H * d / sqrt(|sigma| / rho); empty if sigma = 0 or H <= 0.
-std::optional<double> inertia_number(double v_wall, double height, double d_mean, double sigma, double rho);
-
 // Adds the band figures to a row and takes its thickness for the inertia number.
 void set_band(Observation& o, const World& world, const ObserveRef& ref, double thickness_m, double void_ratio,
               double kappa);
-
-// Height of the top wall above the bottom wall, m; empty without two walls.
-std::optional<double> wall_height(const World& world);
-
-// Imposed stress of the top wall, Pa, while it is stress-controlled.
-std::optional<double> wall_sigma(const World& world);
 
 }  // namespace cemcd::cli

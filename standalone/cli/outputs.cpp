@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "json_quantity.hpp"
+
 namespace cemcd::cli {
 
 const char* const kBodiesHeader = "id,x,y,theta,vx,vy,w,r";
@@ -82,19 +84,7 @@ std::string series_row(const Observation& o, const std::string& stage_kind) {
       cell(o.inertia_number), cell(o.band_thickness_d), cell(o.band_void_ratio), cell(o.band_kappa));
 }
 
-namespace {
-
 using nlohmann::ordered_json;
-
-template <class T>
-ordered_json quantity(const T& value, const char* unit) {
-  return ordered_json{{"value", value}, {"unit", unit}};
-}
-ordered_json quantity(const std::optional<double>& value, const char* unit) {
-  return ordered_json{{"value", value ? ordered_json(*value) : ordered_json(nullptr)}, {"unit", unit}};
-}
-
-}  // namespace
 
 void write_summary_json(std::ostream& out, const RunSummary& s) {
   const Observation& f = s.final_state;

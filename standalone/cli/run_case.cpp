@@ -130,7 +130,7 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
     } else {
       world_holder.emplace(def.world);  // throws InputError (overlaps, disks outside walls, ...)
     }
-    book.y_wall0_m = cli::wall_height(*world_holder);
+    book.y_wall0_m = sample_height(*world_holder);
     book.bonds_at_start = count_contacts(*world_holder).bonded;
   }
   World& world = *world_holder;

@@ -5,19 +5,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cemcd/protocol.hpp"
+#include "json_quantity.hpp"
 
 namespace cemcd::cli {
 namespace {
 
 using nlohmann::ordered_json;
 
-template <class T>
-ordered_json quantity(const T& value, const char* unit) {
-  return ordered_json{{"value", value}, {"unit", unit}};
-}
-ordered_json quantity(const std::optional<double>& value, const char* unit) {
-  return ordered_json{{"value", value ? ordered_json(*value) : ordered_json(nullptr)}, {"unit", unit}};
-}
 ordered_json quantity_if(bool defined, double value, const char* unit) {
   return quantity(defined ? std::optional<double>(value) : std::nullopt, unit);
 }

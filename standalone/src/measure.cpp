@@ -103,4 +103,35 @@ ContactCounts count_contacts(const World& world, std::optional<Slab> slab) {
   return cc;
 }
 
+WallStrain wall_strain(double y_wall_m, double y_wall0_m, double x_wall_m) {
+  WallStrain e;
+  const double eps_xx = 0.0;
+  e.eps_yy = -(y_wall_m - y_wall0_m) / y_wall0_m;
+  e.gamma = x_wall_m / y_wall_m;
+  const double centre = 0.5 * (eps_xx + e.eps_yy);
+  const double radius = std::hypot(0.5 * (eps_xx - e.eps_yy), 0.5 * e.gamma);
+  const double eps_1 = centre + radius;
+  const double eps_3 = centre - radius;
+  e.eps_p = eps_1 + eps_3;
+  e.eps_q = eps_1 - eps_3;
+  return e;
+}
+
+std::optional<double> sample_height(const World& world) {
+  const WorldState& s = world.state();
+  if (!s.bottom.present || !s.top.present) return std::nullopt;
+  return s.top.y - s.bottom.y;
+}
+
+std::optional<double> wall_sigma(const World& world) {
+  const WorldState& s = world.state();
+  if (!s.top.present || s.top.mode != WallMode::Stress) return std::nullopt;
+  return s.top.sigma;
+}
+
+std::optional<double> inertia_number(double v_wall, double height, double d_mean, double sigma, double rho) {
+  if (sigma == 0.0 || !(height > 0.0) || !(rho > 0.0)) return std::nullopt;
+  return std::abs(v_wall) / height * d_mean / std::sqrt(std::abs(sigma) / rho);
+}
+
 }  // namespace cemcd

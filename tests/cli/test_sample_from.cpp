@@ -24,27 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const char* const kSource = R"(
-[sample]
-n = 64
-seed = 3
-[solver]
-max_iter = 300
-[[stage]]
-kind = "aggregate"
-step_fraction = 0.01
-ke_ratio = 1e-2
-max_time = 3.0
-[[stage]]
-kind = "densify"
-step_fraction = 0.05
-sigma_star = 0.01
-speed_tol = 1e-2
-window_steps = 10
-max_time = 20.0
-[output]
-checkpoint_every = 100
-)";
+// The source case: a tiny sample, aggregated and densified.
+std::string source_text() { return read_text(case_path("tiny_sample.toml")); }
 
 std::string test_case(const std::string& from) {
   return "[sample]\nfrom = \"" + from + "\"\n" + R"(
@@ -74,7 +55,7 @@ class SampleFrom : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = new TempDir();
-    write_text(*tmp_ / "source.toml", kSource);
+    write_text(*tmp_ / "source.toml", source_text());
     const RunResult r = run_cemcd({"run", (*tmp_ / "source.toml").string(), "--out", (*tmp_ / "src").string()},
                                   tmp_->path());
     ASSERT_EQ(r.status, 0) << r.err;
@@ -229,7 +210,7 @@ TEST_F(SampleFrom, ResumeRefusesAChangedSource) {
   const long long start = summary_of(dir() / "src")["steps"]["value"].get<long long>();
   ASSERT_EQ(run("changed", text, {"--stop-after-steps", std::to_string(start + 50)}).status, 0);
   // Another valid final state in its place: the source case with another seed.
-  std::string other = kSource;
+  std::string other = source_text();
   other.replace(other.find("seed = 3"), 8, "seed = 4");
   write_text(dir() / "other.toml", other);
   ASSERT_EQ(run_cemcd({"run", (dir() / "other.toml").string(), "--out", (dir() / "other").string()}, dir()).status,

@@ -24,27 +24,7 @@ from results_io import Study  # noqa: E402
 CEMCD = ROOT / "build" / "standalone" / "cemcd"
 needs_cemcd = pytest.mark.skipif(not CEMCD.exists(), reason="cemcd not built (scripts/setup.sh)")
 
-TINY_SOURCE = """
-[sample]
-n = 64
-seed = 3
-[solver]
-max_iter = 300
-[[stage]]
-kind = "aggregate"
-step_fraction = 0.01
-ke_ratio = 1e-2
-max_time = 3.0
-[[stage]]
-kind = "densify"
-step_fraction = 0.05
-sigma_star = 0.01
-speed_tol = 1e-2
-window_steps = 10
-max_time = 20.0
-[output]
-checkpoint_every = 100
-"""
+TINY_SOURCE = (ROOT / "tests" / "cli" / "cases" / "tiny_sample.toml").read_text()
 
 
 def cemcd(*args, cwd=None):

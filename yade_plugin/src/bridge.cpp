@@ -181,16 +181,6 @@ EngineSnapshot decode(const std::string& text) {
   return s;
 }
 
-void wall_strain(double y, double y0, double x, double& gamma, double& eps_p, double& eps_q) {
-  const double eps_xx = 0.0;
-  const double eps_yy = -(y - y0) / y0;
-  gamma = x / y;
-  const double centre = 0.5 * (eps_xx + eps_yy);
-  const double radius = std::hypot(0.5 * (eps_xx - eps_yy), 0.5 * gamma);
-  eps_p = (centre + radius) + (centre - radius);
-  eps_q = (centre + radius) - (centre - radius);
-}
-
 Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean) {
   const WorldState& s = world.state();
   Row o;
@@ -209,19 +199,21 @@ Row observe(const World& world, double ref_height, double ref_x_shift, double st
       o.q_star = q_star(pr, stress_scale);
     }
   }
+  const std::optional<double> height = sample_height(world);
   if (s.top.present) {
     o.x_wall = s.top.x_shift - ref_x_shift;
     o.v_wall = s.disks.solver[s.disks.size() + 1].vx;
     o.wall_force_y = world.top_wall_force_y();
-    if (s.top.mode == WallMode::Stress) {
-      if (stress_scale > 0.0) o.sigma_star = s.top.sigma / stress_scale;
-      const double h = s.bottom.present ? s.top.y - s.bottom.y : 0.0;
-      if (s.top.sigma != 0.0 && h > 0.0)
-        o.inertia_number = std::abs(o.v_wall) / h * d_mean / std::sqrt(std::abs(s.top.sigma) / s.density);
+    if (const std::optional<double> sigma = wall_sigma(world)) {
+      if (stress_scale > 0.0) o.sigma_star = *sigma / stress_scale;
+      if (height) o.inertia_number = inertia_number(o.v_wall, *height, d_mean, *sigma, s.density).value_or(kNaN);
     }
-    if (s.bottom.present && ref_height > 0.0) {
-      o.y_wall = s.top.y - s.bottom.y;
-      wall_strain(o.y_wall, ref_height, o.x_wall, o.gamma, o.eps_p, o.eps_q);
+    if (height && ref_height > 0.0) {
+      const WallStrain e = wall_strain(*height, ref_height, o.x_wall);
+      o.y_wall = *height;
+      o.gamma = e.gamma;
+      o.eps_p = e.eps_p;
+      o.eps_q = e.eps_q;
     }
   }
   const ContactCounts counts = count_contacts(world);

@@ -45,9 +45,6 @@ struct Row {
 // ref_height <= 0: no strain reference (gamma, eps empty).
 Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean);
 
-// eps_xx = 0, eps_yy = -(y - y0)/y0, gamma = x/y, Eq. 15 (compression positive).
-void wall_strain(double y, double y0, double x, double& gamma, double& eps_p, double& eps_q);
-
 // Forces of one contact (from World::contacts()) in the plane: on j (fj) and
 // on i (-fj); torques with the core's lever arms (the radii) plus the
 // rolling couple m (on i; -m on j).

@@ -1,5 +1,6 @@
 // Measurements from a world's state: stress from contact forces (paper Eqs.
-// 12-13), principal stresses, p*, q*, void ratio, coordination, bond counts.
+// 12-13), principal stresses, p*, q*, void ratio, coordination, bond counts;
+// strains from the walls (Eq. 15), the sample height, the inertia number.
 // Sign convention (soil mechanics): compression positive.
 #pragma once
 
@@ -56,5 +57,30 @@ struct ContactCounts {
   double kappa = 0.0;      // bonded / contacts (0 if none)
 };
 ContactCounts count_contacts(const World& world, std::optional<Slab> slab = std::nullopt);
+
+// Sample strains from the top wall, w.r.t. a reference height y_wall0 and the
+// wall's displacement x_wall since the reference: eps_xx = 0,
+// eps_yy = -(y_wall - y_wall0) / y_wall0 (compression positive),
+// gamma = x_wall / y_wall,
+// eps_1,3 = (eps_xx + eps_yy)/2 +- sqrt(((eps_xx - eps_yy)/2)^2 + (gamma/2)^2)
+// (Eq. 15), eps_p = eps_1 + eps_3, eps_q = eps_1 - eps_3. All dimensionless.
+struct WallStrain {
+  double gamma = 0.0;
+  double eps_yy = 0.0;
+  double eps_p = 0.0;
+  double eps_q = 0.0;
+};
+WallStrain wall_strain(double y_wall_m, double y_wall0_m, double x_wall_m);
+
+// Height of the top wall above the bottom wall, m; empty without two walls
+// (protocol.hpp's wall_height: the same for a stage, which has both).
+std::optional<double> sample_height(const World& world);
+
+// Imposed stress of the top wall, Pa, while it is stress-controlled.
+std::optional<double> wall_sigma(const World& world);
+
+// Inertia number I = v_wall / H * d / sqrt(|sigma| / rho) (v_wall m/s, H and
+// d m, sigma Pa, rho kg/m^3); empty if sigma = 0, H <= 0 or rho <= 0.
+std::optional<double> inertia_number(double v_wall, double height, double d_mean, double sigma, double rho);
 
 }  // namespace cemcd

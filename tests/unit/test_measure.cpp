@@ -1,0 +1,68 @@
+// The wall measurements of cemcd/measure.hpp that a series row and the YADE
+// plugin's observe() share: strains from the walls (paper Eq. 15), the
+// sample height, the imposed stress and the inertia number.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cemcd/measure.hpp"
+#include "cemcd/world.hpp"
+
+using namespace cemcd;
+
+TEST(Measure, WallStrainOfASimpleShearIsPureDistortion) {
+  // Height unchanged, wall moved by half the height: gamma = 0.5, no volume
+  // change, eps_1 - eps_3 = 2 sqrt(0 + (gamma / 2)^2) = gamma.
+  const WallStrain e = wall_strain(2.0, 2.0, 1.0);
+  EXPECT_DOUBLE_EQ(e.gamma, 0.5);
+  EXPECT_DOUBLE_EQ(e.eps_yy, 0.0);
+  EXPECT_NEAR(e.eps_p, 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(e.eps_q, 0.5);
+}
+
+TEST(Measure, WallStrainOfAnOedometricCompression) {
+  // 10 % shorter, no shear: eps_yy = 0.1 (compression positive), eps_xx = 0,
+  // so eps_1 = 0.1, eps_3 = 0: eps_p = eps_q = 0.1.
+  const WallStrain e = wall_strain(0.9, 1.0, 0.0);
+  EXPECT_DOUBLE_EQ(e.gamma, 0.0);
+  EXPECT_NEAR(e.eps_yy, 0.1, 1e-15);
+  EXPECT_NEAR(e.eps_p, 0.1, 1e-15);
+  EXPECT_NEAR(e.eps_q, 0.1, 1e-15);
+  // Dilation with shear: y 1.2 of y0 = 1, x = 0.6: gamma = 0.5, eps_yy = -0.2;
+  // eps_1,3 = -0.1 +- sqrt(0.01 + 0.0625).
+  const WallStrain d = wall_strain(1.2, 1.0, 0.6);
+  EXPECT_DOUBLE_EQ(d.gamma, 0.5);
+  EXPECT_NEAR(d.eps_p, -0.2, 1e-15);
+  EXPECT_NEAR(d.eps_q, 2.0 * std::sqrt(0.0725), 1e-15);
+}
+
+TEST(Measure, InertiaNumberAndWhereItIsUndefined) {
+  // I = v / H * d / sqrt(sigma / rho), |v| and |sigma|.
+  const double expected = 0.02 / 0.5 * 0.01 / std::sqrt(130.0 / 2600.0);
+  EXPECT_DOUBLE_EQ(*inertia_number(0.02, 0.5, 0.01, 130.0, 2600.0), expected);
+  EXPECT_DOUBLE_EQ(*inertia_number(-0.02, 0.5, 0.01, -130.0, 2600.0), expected);
+  EXPECT_FALSE(inertia_number(0.02, 0.5, 0.01, 0.0, 2600.0));
+  EXPECT_FALSE(inertia_number(0.02, 0.0, 0.01, 130.0, 2600.0));
+  EXPECT_FALSE(inertia_number(0.02, 0.5, 0.01, 130.0, 0.0));
+}
+
+TEST(Measure, SampleHeightAndWallStressNeedTheirWalls) {
+  WorldDef def;
+  def.periodic_width = 1.0;
+  DiskDef disk;
+  disk.x = 0.5;
+  disk.y = 0.1;
+  disk.r = 0.05;
+  def.disks.push_back(disk);
+  EXPECT_FALSE(sample_height(World(def)));
+  def.bottom_wall = 0.0;
+  EXPECT_FALSE(sample_height(World(def)));  // no top wall
+  def.top_wall = 0.4;
+  World w(def);
+  ASSERT_TRUE(sample_height(w));
+  EXPECT_DOUBLE_EQ(*sample_height(w), 0.4);
+  EXPECT_FALSE(wall_sigma(w));  // held, not stress-controlled
+  w.set_top_wall_stress(250.0);
+  ASSERT_TRUE(wall_sigma(w));
+  EXPECT_DOUBLE_EQ(*wall_sigma(w), 250.0);
+}
