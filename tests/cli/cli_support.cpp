@@ -2,6 +2,8 @@
 
 #include <sys/wait.h>
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -73,6 +75,21 @@ std::vector<std::string> split_csv(const std::string& line) {
   while (std::getline(in, cell, ',')) cells.push_back(cell);
   if (!line.empty() && line.back() == ',') cells.emplace_back();
   return cells;
+}
+
+void run_ok(const fs::path& case_file, const fs::path& out, const fs::path& scratch,
+            const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"run", case_file.string(), "--out", out.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const RunResult r = run_cemcd(args, scratch);
+  ASSERT_EQ(r.status, 0) << r.err;
+}
+
+double number(const std::string& cell) {
+  size_t used = 0;
+  const double v = std::stod(cell, &used);
+  EXPECT_EQ(used, cell.size()) << "not a number: '" << cell << "'";
+  return v;
 }
 
 fs::path case_path(const std::string& name) { return fs::path(CEMCD_SOURCE_DIR) / "tests/cli/cases" / name; }

@@ -32,11 +32,16 @@ struct RunResult {
 // Runs `cemcd ARGS...` (each argument shell-quoted); stdout and stderr are
 // captured through files in `scratch`.
 RunResult run_cemcd(const std::vector<std::string>& args, const std::filesystem::path& scratch);
+// `cemcd run CASE --out OUT EXTRA...`, asserting exit status 0 (stderr shown if not).
+void run_ok(const std::filesystem::path& case_file, const std::filesystem::path& out,
+            const std::filesystem::path& scratch, const std::vector<std::string>& extra = {});
 
 std::string read_text(const std::filesystem::path& file);
 void write_text(const std::filesystem::path& file, const std::string& text);
 std::vector<std::string> lines_of(const std::string& text);
 std::vector<std::string> split_csv(const std::string& line);
+// A CSV cell as a number; a test failure if the whole cell is not one.
+double number(const std::string& cell);
 // A case file of tests/cli/cases.
 std::filesystem::path case_path(const std::string& name);
 // Sorted names of the entries of a folder (empty if it does not exist).

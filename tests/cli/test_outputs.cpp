@@ -23,21 +23,6 @@ const std::vector<std::string> kSeriesSpecColumns = {
     "step", "time", "stage", "gamma", "p_star", "q_star", "sxx", "syy", "sxy", "eps_p", "eps_q",
     "void_ratio", "y_wall", "x_wall", "n_contacts", "n_bonded", "kappa", "iterations"};
 
-void run_ok(const fs::path& case_file, const fs::path& out, const fs::path& scratch,
-            const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {"run", case_file.string(), "--out", out.string()};
-  args.insert(args.end(), extra.begin(), extra.end());
-  const RunResult r = run_cemcd(args, scratch);
-  ASSERT_EQ(r.status, 0) << r.err;
-}
-
-double number(const std::string& cell) {
-  size_t used = 0;
-  const double v = std::stod(cell, &used);
-  EXPECT_EQ(used, cell.size()) << "not a number: '" << cell << "'";
-  return v;
-}
-
 bool finite_number(const std::string& cell) {
   try {
     size_t used = 0;

@@ -41,18 +41,8 @@ constexpr double kGammaMax = 0.25;
 
 fs::path protocol_case() { return case_path("protocol.toml"); }
 
-void run_ok(const fs::path& out, const fs::path& scratch, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {"run", protocol_case().string(), "--out", out.string()};
-  args.insert(args.end(), extra.begin(), extra.end());
-  const RunResult r = run_cemcd(args, scratch);
-  ASSERT_EQ(r.status, 0) << r.err;
-}
-
-double number(const std::string& cell) {
-  size_t used = 0;
-  const double v = std::stod(cell, &used);
-  EXPECT_EQ(used, cell.size()) << "not a number: '" << cell << "'";
-  return v;
+void run_protocol(const fs::path& out, const fs::path& scratch, const std::vector<std::string>& extra = {}) {
+  run_ok(protocol_case(), out, scratch, extra);
 }
 
 std::vector<std::map<std::string, std::string>> read_csv(const fs::path& file, std::vector<std::string>* header) {
@@ -98,7 +88,7 @@ std::vector<std::int64_t> stage_end_steps(const fs::path& out) {
 TEST(cli_protocol, FullProtocolWritesRowsProfileSummaryAndVtk) {
   TempDir tmp;
   const fs::path out = tmp / "out";
-  run_ok(out, tmp.path());
+  run_protocol(out, tmp.path());
   for (const auto& name : entries(out)) EXPECT_EQ(name.find(".tmp"), std::string::npos) << name;
   EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
 
@@ -272,8 +262,8 @@ TEST(cli_protocol, FullProtocolWritesRowsProfileSummaryAndVtk) {
 
 TEST(cli_protocol, SameCaseTwiceIsByteIdentical) {
   TempDir tmp;
-  run_ok(tmp / "a", tmp.path());
-  run_ok(tmp / "b", tmp.path());
+  run_protocol(tmp / "a", tmp.path());
+  run_protocol(tmp / "b", tmp.path());
   expect_same_tree(tmp / "a", tmp / "b");
 }
 
@@ -282,7 +272,7 @@ TEST(cli_protocol, SameCaseTwiceIsByteIdentical) {
 TEST(cli_protocol, StopAndResumeGivesTheSameBytes) {
   TempDir tmp;
   const fs::path ref = tmp / "ref";
-  run_ok(ref, tmp.path());
+  run_protocol(ref, tmp.path());
   const auto ends = stage_end_steps(ref);
   ASSERT_EQ(ends.size(), 4u);
   const std::int64_t in_shear = (ends[2] + ends[3]) / 2 / 100 * 100 + 37;
@@ -302,12 +292,12 @@ TEST(cli_protocol, StopAndResumeGivesTheSameBytes) {
     EXPECT_TRUE(fs::exists(out / "profile.csv.tmp"));
     const cli::Checkpoint c = cli::read_checkpoint(out / "checkpoint.bin");
     EXPECT_EQ(c.world.counters.step, stop);
-    run_ok(out, tmp.path(), {"--resume"});
+    run_protocol(out, tmp.path(), {"--resume"});
     expect_same_tree(ref, out);
   }
   // Resuming a finished run writes the same results again.
   const fs::path last = tmp / ("stop" + std::to_string(in_shear));
-  run_ok(last, tmp.path(), {"--resume"});
+  run_protocol(last, tmp.path(), {"--resume"});
   expect_same_tree(ref, last);
 }
 
@@ -361,7 +351,7 @@ bool signal_inside_shear(pid_t pid, const fs::path& out, int sig, int* status, s
 TEST(cli_protocol, KillAndResumeGivesTheSameBytes) {
   TempDir tmp;
   const fs::path ref = tmp / "ref", out = tmp / "killed";
-  run_ok(ref, tmp.path());
+  run_protocol(ref, tmp.path());
   const pid_t pid = spawn({"run", protocol_case().string(), "--out", out.string()}, tmp / "killed.log");
   ASSERT_GT(pid, 0);
   int status = 0;
@@ -371,7 +361,7 @@ TEST(cli_protocol, KillAndResumeGivesTheSameBytes) {
   ASSERT_TRUE(killed) << "the run was not killed inside the shear stage: " << read_text(tmp / "killed.log");
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "series.csv.tmp"));
-  run_ok(out, tmp.path(), {"--resume"});
+  run_protocol(out, tmp.path(), {"--resume"});
   expect_same_tree(ref, out);
 }
 
@@ -382,7 +372,7 @@ TEST(cli_protocol, KillAndResumeGivesTheSameBytes) {
 TEST(cli_protocol, SigtermCheckpointsAndResumeGivesTheSameBytes) {
   TempDir tmp;
   const fs::path ref = tmp / "ref", out = tmp / "term";
-  run_ok(ref, tmp.path());
+  run_protocol(ref, tmp.path());
   const pid_t pid = spawn({"run", protocol_case().string(), "--out", out.string()}, tmp / "term.log");
   ASSERT_GT(pid, 0);
   int status = 0;
@@ -400,7 +390,7 @@ TEST(cli_protocol, SigtermCheckpointsAndResumeGivesTheSameBytes) {
   EXPECT_NE(log.find("after step " + std::to_string(c.world.counters.step) + ";"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "series.csv.tmp"));
-  run_ok(out, tmp.path(), {"--resume"});
+  run_protocol(out, tmp.path(), {"--resume"});
   expect_same_tree(ref, out);
 }
 
@@ -453,7 +443,7 @@ TEST(cli_protocol, TornSampleStopsItsStage) {
   ASSERT_EQ(kDefaultTornHeightRatio, 1.5);
   TempDir tmp;
   const fs::path out = tmp / "out";
-  run_ok(out, tmp.path(),
+  run_protocol(out, tmp.path(),
          {"--set", "stage.2.sigma_star=-1", "--set", "stage.3.sigma_star=-1", "--set", "stage.3.max_height_ratio=1.5",
           "--set", "stage.3.max_time=20"});
   const json s = json::parse(read_text(out / "summary.json"));
