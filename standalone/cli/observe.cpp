@@ -23,18 +23,14 @@ Observation observe(const World& world, const ObserveRef& ref, const LastStep& l
   o.step = world.step_index();
   o.time_s = world.time();
 
-  if (const std::optional<double> volume = sample_volume(world)) {
-    const Stress2 sigma = stress_tensor(world, *volume);
-    o.sxx_pa = sigma.xx;
-    o.syy_pa = sigma.yy;
-    o.sxy_pa = sigma.xy;
-    o.syx_pa = sigma.yx;
-    o.void_ratio = void_ratio(*volume, solid_area(world));
-    if (ref.stress_scale_pa > 0.0) {
-      const Principal pr = principal(sigma);
-      o.p_star = p_star(pr, ref.stress_scale_pa);
-      o.q_star = q_star(pr, ref.stress_scale_pa);
-    }
+  if (const std::optional<SampleStress> st = sample_stress(world, ref.stress_scale_pa)) {
+    o.sxx_pa = st->sigma.xx;
+    o.syy_pa = st->sigma.yy;
+    o.sxy_pa = st->sigma.xy;
+    o.syx_pa = st->sigma.yx;
+    o.void_ratio = st->void_ratio;
+    o.p_star = st->p_star;
+    o.q_star = st->q_star;
   }
   const std::optional<double> height = sample_height(world);
   if (s.top.present) {

@@ -103,6 +103,20 @@ ContactCounts count_contacts(const World& world, std::optional<Slab> slab) {
   return cc;
 }
 
+std::optional<SampleStress> sample_stress(const World& world, double stress_scale_pa) {
+  const std::optional<double> volume = sample_volume(world);
+  if (!volume) return std::nullopt;
+  SampleStress out;
+  out.sigma = stress_tensor(world, *volume);
+  out.void_ratio = void_ratio(*volume, solid_area(world));
+  if (stress_scale_pa > 0.0) {
+    const Principal pr = principal(out.sigma);
+    out.p_star = p_star(pr, stress_scale_pa);
+    out.q_star = q_star(pr, stress_scale_pa);
+  }
+  return out;
+}
+
 WallStrain wall_strain(double y_wall_m, double y_wall0_m, double x_wall_m) {
   WallStrain e;
   const double eps_xx = 0.0;

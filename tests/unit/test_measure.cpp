@@ -66,3 +66,27 @@ TEST(Measure, SampleHeightAndWallStressNeedTheirWalls) {
   ASSERT_TRUE(wall_sigma(w));
   EXPECT_DOUBLE_EQ(*wall_sigma(w), 250.0);
 }
+
+TEST(Measure, SampleStressNeedsAVolumeAndPStarAScale) {
+  WorldDef def;
+  DiskDef disk;
+  disk.x = 0.5;
+  disk.y = 0.1;
+  disk.r = 0.05;
+  def.disks.push_back(disk);
+  def.bottom_wall = 0.0;
+  def.top_wall = 0.4;
+  EXPECT_FALSE(sample_stress(World(def), 1.0));  // not periodic: no sample volume
+  def.periodic_width = 1.0;
+  const World w(def);
+  const std::optional<SampleStress> none = sample_stress(w, 0.0);
+  ASSERT_TRUE(none);
+  // e = V / V_p - 1 with V = 1 m x 0.4 m and one disk of radius 0.05 m.
+  EXPECT_DOUBLE_EQ(none->void_ratio, 0.4 / (M_PI * 0.05 * 0.05) - 1.0);
+  EXPECT_FALSE(none->p_star);
+  EXPECT_FALSE(none->q_star);
+  const std::optional<SampleStress> scaled = sample_stress(w, 10.0);
+  ASSERT_TRUE(scaled && scaled->p_star && scaled->q_star);
+  EXPECT_EQ(*scaled->p_star, 0.0);  // no contact carries a force
+  EXPECT_EQ(scaled->sigma.yy, 0.0);
+}

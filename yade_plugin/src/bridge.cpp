@@ -186,18 +186,14 @@ Row observe(const World& world, double ref_height, double ref_x_shift, double st
   Row o;
   o.gamma = o.p_star = o.q_star = o.sxx = o.syy = o.sxy = o.syx = o.eps_p = o.eps_q = o.void_ratio = o.y_wall =
       o.x_wall = o.kappa = o.sigma_star = o.v_wall = o.wall_force_y = o.inertia_number = kNaN;
-  if (const std::optional<double> volume = sample_volume(world)) {
-    const Stress2 sigma = stress_tensor(world, *volume);
-    o.sxx = sigma.xx;
-    o.syy = sigma.yy;
-    o.sxy = sigma.xy;
-    o.syx = sigma.yx;
-    o.void_ratio = void_ratio(*volume, solid_area(world));
-    if (stress_scale > 0.0) {
-      const Principal pr = principal(sigma);
-      o.p_star = p_star(pr, stress_scale);
-      o.q_star = q_star(pr, stress_scale);
-    }
+  if (const std::optional<SampleStress> st = sample_stress(world, stress_scale)) {
+    o.sxx = st->sigma.xx;
+    o.syy = st->sigma.yy;
+    o.sxy = st->sigma.xy;
+    o.syx = st->sigma.yx;
+    o.void_ratio = st->void_ratio;
+    o.p_star = st->p_star.value_or(kNaN);
+    o.q_star = st->q_star.value_or(kNaN);
   }
   const std::optional<double> height = sample_height(world);
   if (s.top.present) {

@@ -58,6 +58,17 @@ struct ContactCounts {
 };
 ContactCounts count_contacts(const World& world, std::optional<Slab> slab = std::nullopt);
 
+// The stress state of the sample between its walls: the stress tensor over
+// the volume between the walls (Eqs. 12-13), the void ratio, and p*, q*
+// (Eq. 11; only with a stress scale > 0, Pa). Empty without a sample volume
+// (two walls and a periodic width).
+struct SampleStress {
+  Stress2 sigma;  // Pa
+  double void_ratio = 0.0;
+  std::optional<double> p_star, q_star;
+};
+std::optional<SampleStress> sample_stress(const World& world, double stress_scale_pa);
+
 // Sample strains from the top wall, w.r.t. a reference height y_wall0 and the
 // wall's displacement x_wall since the reference: eps_xx = 0,
 // eps_yy = -(y_wall - y_wall0) / y_wall0 (compression positive),
