@@ -289,7 +289,7 @@ void CemcdEngine::build()
 	m.protocol              = cemcd::ProtocolState {};
 	m.stress_mode_applied   = false;
 	const cemcd::WorldState& s = m.world->state();
-	m.ref_height            = (s.bottom.present && s.top.present) ? s.top.y - s.bottom.y : 0.0;
+	m.ref_height            = cemcd::sample_height(*m.world).value_or(0.0);  // 0: no strain reference
 	m.ref_x_shift           = s.top.x_shift;
 	stage                   = "";
 	stageDone = stageTimedOut = stageTorn = false;
