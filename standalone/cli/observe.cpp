@@ -32,23 +32,18 @@ Observation observe(const World& world, const ObserveRef& ref, const LastStep& l
     o.p_star = st->p_star;
     o.q_star = st->q_star;
   }
-  const std::optional<double> height = sample_height(world);
-  if (s.top.present) {
-    const double x_wall = s.top.x_shift - ref.x_shift0_m;
-    o.x_wall_m = x_wall;
-    const double v_wall = s.disks.solver[s.disks.size() + 1].vx;
-    o.v_wall_m_s = v_wall;
+  if (const std::optional<TopWallReading> w =
+          read_top_wall(world, ref.x_shift0_m, ref.y_wall0_m, ref.stress_scale_pa, ref.d_mean_m)) {
+    o.x_wall_m = w->x_wall_m;
+    o.v_wall_m_s = w->v_wall_m_s;
     o.wall_force_y = last.wall_force_y;
-    if (const std::optional<double> sigma = wall_sigma(world)) {
-      if (ref.stress_scale_pa > 0.0) o.sigma_star = *sigma / ref.stress_scale_pa;
-      if (height) o.inertia_number = inertia_number(v_wall, *height, ref.d_mean_m, *sigma, s.density);
-    }
-    if (height && ref.y_wall0_m) {
-      const WallStrain e = wall_strain(*height, *ref.y_wall0_m, x_wall);
-      o.y_wall_m = *height;
-      o.gamma = e.gamma;
-      o.eps_p = e.eps_p;
-      o.eps_q = e.eps_q;
+    o.sigma_star = w->sigma_star;
+    o.inertia_number = w->inertia_number;
+    o.y_wall_m = w->y_wall_m;
+    if (w->strain) {
+      o.gamma = w->strain->gamma;
+      o.eps_p = w->strain->eps_p;
+      o.eps_q = w->strain->eps_q;
     }
   }
 

@@ -14,7 +14,7 @@
 namespace cemcd::cli {
 
 // The strains, wall height and stress and the inertia number of a row:
-// cemcd/measure.hpp (wall_strain, sample_height, wall_sigma, inertia_number).
+// cemcd/measure.hpp (read_top_wall).
 
 // The reference of the strains and the scales of a row.
 struct ObserveRef {

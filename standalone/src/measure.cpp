@@ -148,4 +148,23 @@ std::optional<double> inertia_number(double v_wall, double height, double d_mean
   return std::abs(v_wall) / height * d_mean / std::sqrt(std::abs(sigma) / rho);
 }
 
+std::optional<TopWallReading> read_top_wall(const World& world, double x_shift0_m, std::optional<double> y_wall0_m,
+                                            double stress_scale_pa, double d_mean_m) {
+  const WorldState& s = world.state();
+  if (!s.top.present) return std::nullopt;
+  TopWallReading w;
+  w.x_wall_m = s.top.x_shift - x_shift0_m;
+  w.v_wall_m_s = s.disks.solver[s.disks.size() + 1].vx;  // the top wall's solver body
+  const std::optional<double> height = sample_height(world);
+  if (const std::optional<double> sigma = wall_sigma(world)) {
+    if (stress_scale_pa > 0.0) w.sigma_star = *sigma / stress_scale_pa;
+    if (height) w.inertia_number = inertia_number(w.v_wall_m_s, *height, d_mean_m, *sigma, s.density);
+  }
+  if (height && y_wall0_m) {
+    w.y_wall_m = *height;
+    w.strain = wall_strain(*height, *y_wall0_m, w.x_wall_m);
+  }
+  return w;
+}
+
 }  // namespace cemcd

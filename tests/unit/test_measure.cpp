@@ -90,3 +90,42 @@ TEST(Measure, SampleStressNeedsAVolumeAndPStarAScale) {
   EXPECT_EQ(*scaled->p_star, 0.0);  // no contact carries a force
   EXPECT_EQ(scaled->sigma.yy, 0.0);
 }
+
+TEST(Measure, TopWallReadingGivesItsStrainsOnlyWithAReference) {
+  WorldDef def;
+  def.periodic_width = 1.0;
+  def.bottom_wall = 0.0;
+  def.top_wall = 0.5;
+  DiskDef disk;
+  disk.x = 0.5;
+  disk.y = 0.1;
+  disk.r = 0.05;
+  def.disks.push_back(disk);
+  World w(def);
+  const double x_shift0 = -0.25;  // the wall stands 0.25 m right of its reference
+  EXPECT_FALSE(read_top_wall(World(WorldDef{}), 0.0, 0.5, 1.0, 0.01));  // no top wall
+
+  // Held wall, no strain reference: displacement and velocity only.
+  w.set_top_wall_velocity_x(0.02);
+  const std::optional<TopWallReading> held = read_top_wall(w, x_shift0, std::nullopt, 10.0, 0.01);
+  ASSERT_TRUE(held);
+  EXPECT_DOUBLE_EQ(held->x_wall_m, 0.25);
+  EXPECT_DOUBLE_EQ(held->v_wall_m_s, 0.02);
+  EXPECT_FALSE(held->sigma_star);
+  EXPECT_FALSE(held->inertia_number);
+  EXPECT_FALSE(held->y_wall_m);
+  EXPECT_FALSE(held->strain);
+
+  // Stress-controlled, with a reference height 0.5 m: gamma = 0.25 / 0.5,
+  // sigma* = 130 / 10, I over the whole height (0.5 m).
+  w.set_top_wall_stress(130.0);
+  const std::optional<TopWallReading> r = read_top_wall(w, x_shift0, 0.5, 10.0, 0.01);
+  ASSERT_TRUE(r && r->sigma_star && r->inertia_number && r->y_wall_m && r->strain);
+  EXPECT_DOUBLE_EQ(*r->sigma_star, 13.0);
+  EXPECT_DOUBLE_EQ(*r->inertia_number, 0.02 / 0.5 * 0.01 / std::sqrt(130.0 / 2600.0));
+  EXPECT_DOUBLE_EQ(*r->y_wall_m, 0.5);
+  EXPECT_DOUBLE_EQ(r->strain->gamma, 0.5);
+  EXPECT_NEAR(r->strain->eps_p, 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(r->strain->eps_q, 0.5);
+  EXPECT_FALSE(read_top_wall(w, x_shift0, 0.5, 0.0, 0.01)->sigma_star);  // no stress scale
+}

@@ -195,21 +195,18 @@ Row observe(const World& world, double ref_height, double ref_x_shift, double st
     o.p_star = st->p_star.value_or(kNaN);
     o.q_star = st->q_star.value_or(kNaN);
   }
-  const std::optional<double> height = sample_height(world);
-  if (s.top.present) {
-    o.x_wall = s.top.x_shift - ref_x_shift;
-    o.v_wall = s.disks.solver[s.disks.size() + 1].vx;
+  const std::optional<double> y_wall0 = ref_height > 0.0 ? std::optional<double>(ref_height) : std::nullopt;
+  if (const std::optional<TopWallReading> w = read_top_wall(world, ref_x_shift, y_wall0, stress_scale, d_mean)) {
+    o.x_wall = w->x_wall_m;
+    o.v_wall = w->v_wall_m_s;
     o.wall_force_y = world.top_wall_force_y();
-    if (const std::optional<double> sigma = wall_sigma(world)) {
-      if (stress_scale > 0.0) o.sigma_star = *sigma / stress_scale;
-      if (height) o.inertia_number = inertia_number(o.v_wall, *height, d_mean, *sigma, s.density).value_or(kNaN);
-    }
-    if (height && ref_height > 0.0) {
-      const WallStrain e = wall_strain(*height, ref_height, o.x_wall);
-      o.y_wall = *height;
-      o.gamma = e.gamma;
-      o.eps_p = e.eps_p;
-      o.eps_q = e.eps_q;
+    o.sigma_star = w->sigma_star.value_or(kNaN);
+    o.inertia_number = w->inertia_number.value_or(kNaN);
+    o.y_wall = w->y_wall_m.value_or(kNaN);
+    if (w->strain) {
+      o.gamma = w->strain->gamma;
+      o.eps_p = w->strain->eps_p;
+      o.eps_q = w->strain->eps_q;
     }
   }
   const ContactCounts counts = count_contacts(world);

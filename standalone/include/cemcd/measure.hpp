@@ -94,4 +94,20 @@ std::optional<double> wall_sigma(const World& world);
 // d m, sigma Pa, rho kg/m^3); empty if sigma = 0, H <= 0 or rho <= 0.
 std::optional<double> inertia_number(double v_wall, double height, double d_mean, double sigma, double rho);
 
+// What the top wall says of the sample: its displacement and velocity, the
+// imposed stress (/ scale; while stress-controlled) and the inertia number
+// over the whole height, and with a strain reference y_wall0 (m) the height
+// and the strains (Eq. 15). x_shift0: the wall's x_shift at the reference, m;
+// stress_scale_pa <= 0: no sigma*. Empty without a top wall.
+struct TopWallReading {
+  double x_wall_m = 0.0;    // horizontal displacement since the reference
+  double v_wall_m_s = 0.0;  // horizontal velocity
+  std::optional<double> sigma_star;
+  std::optional<double> inertia_number;
+  std::optional<double> y_wall_m;  // height above the bottom wall (with a reference)
+  std::optional<WallStrain> strain;
+};
+std::optional<TopWallReading> read_top_wall(const World& world, double x_shift0_m, std::optional<double> y_wall0_m,
+                                            double stress_scale_pa, double d_mean_m);
+
 }  // namespace cemcd
