@@ -40,6 +40,12 @@ COHESIONLESS_LAWS = {t: {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0} for t in ("const
 # within 0.5 % of the next halving; see the conv_yield study. Paper scale, sigma* 0: 0.0487 / 0.0613 / 0.0632
 # (within 3 %; its first 4 steps stop at the sweep cap at either dt).
 YIELD_STEP_FRACTION = 0.0005
+# The convergence study (README "The studies"): 400 disks at sigma* = 0.02 sheared to gamma 0.3, one setting at a
+# time against the studies' own (base: shear step fraction, tol): dt doubled and halved, tol tightened and loosened.
+CONV = {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
+        "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
+        "seeds": [1, 2, 3]}
+
 # The yield peak's convergence study: as "conv" (same samples), to gamma 0.01 (the peak and its 0.005 of
 # eps_q of plastic flow), around YIELD_STEP_FRACTION.
 CONV_YIELD = {"n": 400, "sigma": 0.02, "gamma_max": 0.01, "base": [YIELD_STEP_FRACTION, 1e-5],
@@ -80,10 +86,7 @@ SCALES = {
         # bonded fraction moves by +0.03 +- 0.02 at 0.001 by gamma 2 (results/conv-long/, "plastic").
         "shear_step_fraction": 0.002,
         "yield_step_fraction": YIELD_STEP_FRACTION,
-        # One setting at a time against the studies' own (base): dt doubled and halved, tol tightened.
-        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
-                 "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
-                 "seeds": [1, 2, 3]},
+        "conv": CONV,
         "conv_yield": CONV_YIELD,
     },
     # The paper's: 10000 disks (hours; resumable).
@@ -121,9 +124,7 @@ SCALES = {
         # steady shear at sigma* = 0.02 (results/paper-study/) ran with the SPEC's measure.
         "shear_step_fraction": 0.002,
         "yield_step_fraction": YIELD_STEP_FRACTION,
-        "conv": {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
-                 "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
-                 "seeds": [1, 2, 3]},
+        "conv": CONV,
         "conv_yield": CONV_YIELD,
     },
 }
