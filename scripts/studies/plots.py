@@ -268,6 +268,13 @@ def _by_run(rows):
     return out
 
 
+def _steady_style(first_row, colors) -> dict:
+    """Line style of a steady-state run (rows: run, sigma*, ..., material, ...): the cohesionless dashed, black."""
+    coh = first_row[-2] == "coh"
+    return {"ls": "--" if coh else "-", "color": "k" if coh else colors[first_row[1]],
+            "label": f"{'cohesionless ' if coh else ''}sigma* = {first_row[1]:g}"}
+
+
 def _gamma_panels(fig, axs, ylabels, title, path: Path):
     """Panels against gamma: their labels, the legend in the first, the title; saved."""
     for ax, yl in zip(axs, ylabels):
@@ -388,22 +395,17 @@ def fig13_14(st, figdir):
     colors = _cmap([r[0][1] for r in runs.values() if r[0][-2] == "cem"])
     fig, axs = plt.subplots(1, 3, figsize=(12, 3.8))
     for n, r in runs.items():
-        coh = r[0][-2] == "coh"
-        c = "k" if coh else colors[r[0][1]]
-        ls = "--" if coh else "-"
-        lab = f"{'cohesionless ' if coh else ''}sigma* = {r[0][1]:g}"
+        s = _steady_style(r[0], colors)
         g = _col(r, h, "gamma")
-        axs[0].plot(g, _col(r, h, "q_star"), ls, color=c, lw=0.8, label=lab)
-        axs[1].plot(g, _col(r, h, "p_star"), ls, color=c, lw=0.8)
-        axs[2].plot(g, _col(r, h, "V_over_V0"), ls, color=c, lw=0.8)
+        axs[0].plot(g, _col(r, h, "q_star"), lw=0.8, **s)
+        s.pop("label")
+        axs[1].plot(g, _col(r, h, "p_star"), lw=0.8, **s)
+        axs[2].plot(g, _col(r, h, "V_over_V0"), lw=0.8, **s)
     _gamma_panels(fig, axs, ("q*", "p*", "V/V0"), "Fig. 13: steady-state tests", figdir / "fig13_steady_state.png")
 
     fig, ax = plt.subplots(figsize=(5, 4.5))
     for n, r in runs.items():
-        coh = r[0][-2] == "coh"
-        ax.plot(_col(r, h, "p_star"), _col(r, h, "q_star"), "--" if coh else "-",
-                color="k" if coh else colors[r[0][1]], lw=0.7,
-                label=f"{'cohesionless ' if coh else ''}sigma* = {r[0][1]:g}")
+        ax.plot(_col(r, h, "p_star"), _col(r, h, "q_star"), lw=0.7, **_steady_style(r[0], colors))
     _coulomb_line(ax, st, [r[5] for r in rows], 0.1, "g:", lw=1.5)
     ax.set_xlabel("p*")
     ax.set_ylabel("q*")
@@ -475,10 +477,7 @@ def fig17_18(st, figdir):
         for n, r in runs.items():
             if r[0][-2] == "coh" and col == "band_kappa":
                 continue
-            coh = r[0][-2] == "coh"
-            ax.plot(_col(r, h, "gamma"), _col(r, h, col), "--" if coh else "-",
-                    color="k" if coh else colors[r[0][1]], lw=0.8,
-                    label=f"{'cohesionless ' if coh else ''}sigma* = {r[0][1]:g}")
+            ax.plot(_col(r, h, "gamma"), _col(r, h, col), lw=0.8, **_steady_style(r[0], colors))
         if col == "band_void_ratio" and cohval:
             ax.axhline(mean_std(cohval)[0], color="g", ls=":", label="cohesionless steady state (band)")
         ax.set_xlabel("gamma")
