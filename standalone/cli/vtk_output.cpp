@@ -36,6 +36,33 @@ std::string values(const std::vector<T>& items, F f) {
 
 std::string num(double v) { return fmt::format("{}", v); }
 
+// A PolyData file up to its piece's first data section.
+std::string polydata_open(std::size_t points, std::size_t verts, std::size_t lines) {
+  std::string s = kHead;
+  s += "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <PolyData>\n";
+  s += fmt::format(
+      "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"0\">\n",
+      points, verts, lines);
+  return s;
+}
+const char* const kPolyDataClose = "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+
+// The connectivity and offsets of n cells of `per` consecutive points each
+// (cell k: points per k ... per k + per - 1).
+std::string cells(std::size_t n, std::size_t per) {
+  std::vector<std::size_t> index(n);
+  for (std::size_t k = 0; k < n; ++k) index[k] = k;
+  std::string s = array_open("Int32", "connectivity") + values(index, [per](std::size_t k) {
+                    std::string c = std::to_string(per * k);
+                    for (std::size_t q = 1; q < per; ++q) c += " " + std::to_string(per * k + q);
+                    return c;
+                  }) + kArrayClose;
+  s += array_open("Int32", "offsets") + values(index, [per](std::size_t k) { return std::to_string(per * (k + 1)); }) +
+       kArrayClose;
+  return s;
+}
+
 std::string frame_name(const char* what, std::int64_t step) { return fmt::format("{}_{}.vtp", what, step); }
 
 void write_file(const fs::path& path, const std::string& text) {
@@ -53,12 +80,7 @@ std::string disks_vtp(const World& world) {
     if (c.j >= 0) ++bonds[c.j];
   }
   const std::size_t n = disks.size();
-  std::string s = kHead;
-  s += "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <PolyData>\n";
-  s += fmt::format(
-      "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
-      "NumberOfPolys=\"0\">\n",
-      n, n);
+  std::string s = polydata_open(n, n, 0);
   s += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
   s += array_open("Float64", "radius") + values(disks, [](const DiskView& d) { return num(d.r); }) + kArrayClose;
   s += array_open("Int32", "id") + values(disks, [](const DiskView& d) { return std::to_string(d.id); }) +
@@ -75,14 +97,7 @@ std::string disks_vtp(const World& world) {
   s += "      </PointData>\n      <Points>\n";
   s += array_open("Float64", "points", 3) +
        values(disks, [](const DiskView& d) { return num(d.x) + " " + num(d.y) + " 0"; }) + kArrayClose;
-  s += "      </Points>\n      <Verts>\n";
-  std::vector<std::size_t> index(n);
-  for (std::size_t k = 0; k < n; ++k) index[k] = k;
-  s += array_open("Int32", "connectivity") + values(index, [](std::size_t k) { return std::to_string(k); }) +
-       kArrayClose;
-  s += array_open("Int32", "offsets") + values(index, [](std::size_t k) { return std::to_string(k + 1); }) +
-       kArrayClose;
-  s += "      </Verts>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  s += "      </Points>\n      <Verts>\n" + cells(n, 1) + "      </Verts>\n" + kPolyDataClose;
   return s;
 }
 
@@ -92,12 +107,7 @@ std::string contacts_vtp(const World& world) {
   for (const DiskView& d : disks) centre[d.id] = {d.x, d.y};
   const std::vector<ContactView> contacts = world.contacts();
   const std::size_t m = contacts.size();
-  std::string s = kHead;
-  s += "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <PolyData>\n";
-  s += fmt::format(
-      "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
-      "NumberOfPolys=\"0\">\n",
-      2 * m, m);
+  std::string s = polydata_open(2 * m, 0, m);
   s += "      <CellData Scalars=\"fn\">\n";
   s += array_open("Float64", "fn") + values(contacts, [](const ContactView& c) { return num(c.fn); }) + kArrayClose;
   s += array_open("Float64", "ft") + values(contacts, [](const ContactView& c) { return num(c.ft); }) + kArrayClose;
@@ -115,15 +125,7 @@ std::string contacts_vtp(const World& world) {
          const Vec2 b = c.j >= 0 ? a + c.branch : a + 0.5 * c.branch;
          return num(a.x) + " " + num(a.y) + " 0 " + num(b.x) + " " + num(b.y) + " 0";
        }) + kArrayClose;
-  s += "      </Points>\n      <Lines>\n";
-  std::vector<std::size_t> index(m);
-  for (std::size_t k = 0; k < m; ++k) index[k] = k;
-  s += array_open("Int32", "connectivity") +
-       values(index, [](std::size_t k) { return std::to_string(2 * k) + " " + std::to_string(2 * k + 1); }) +
-       kArrayClose;
-  s += array_open("Int32", "offsets") + values(index, [](std::size_t k) { return std::to_string(2 * k + 2); }) +
-       kArrayClose;
-  s += "      </Lines>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  s += "      </Points>\n      <Lines>\n" + cells(m, 2) + "      </Lines>\n" + kPolyDataClose;
   return s;
 }
 
