@@ -12,9 +12,11 @@
 #include "nlgs.hpp"
 #include "parts.hpp"
 #include "same_bits.hpp"
+#include "warm_copy.hpp"
 
 using namespace cemcd;
 using cemcd::test::same_bits;
+using cemcd::test::warm_copy;
 using namespace cemcd::detail;
 
 namespace {
@@ -83,12 +85,8 @@ TEST(Parts, OnThreadsAndOneAfterTheOtherTheSameBits) {
   World w = confined(5);
   for (const double relax : {1.0, 1.6}) {
     SCOPED_TRACE("relax " + std::to_string(relax));
-    WorldState s1 = w.state(), s2 = w.state();
-    std::vector<Constraint> c1, c2;
-    prepare(s1, c1);
-    prepare(s2, c2);
-    warm_start(s1, c1, s1.disks.solver);
-    warm_start(s2, c2, s2.disks.solver);
+    auto [s1, c1] = warm_copy(w.state());
+    auto [s2, c2] = warm_copy(w.state());
     Parts p1, p2;
     build_parts(s1, c1, 2, p1);
     build_parts(s2, c2, 2, p2);

@@ -7,9 +7,11 @@
 #include "cemcd/world.hpp"
 #include "nlgs.hpp"
 #include "same_bits.hpp"
+#include "warm_copy.hpp"
 
 using namespace cemcd;
 using cemcd::test::same_bits;
+using cemcd::test::warm_copy;
 using namespace cemcd::detail;
 
 namespace {
@@ -46,12 +48,8 @@ TEST(SolverArrays, BothSweepCopiesGiveTheSameBits) {
   w.set_top_wall_stress(300.0);
   for (int k = 0; k < 3; ++k) w.step();
   for (double relax : {1.0, 1.6}) {
-    WorldState s1 = w.state(), s2 = w.state();
-    std::vector<Constraint> c1, c2;
-    prepare(s1, c1);
-    prepare(s2, c2);
-    warm_start(s1, c1, s1.disks.solver);
-    warm_start(s2, c2, s2.disks.solver);
+    auto [s1, c1] = warm_copy(w.state());
+    auto [s2, c2] = warm_copy(w.state());
     const SolveLaws laws = solve_laws(s1);
     for (int k = 0; k < 40; ++k) {
       sweep(s1.contacts, c1, s1.disks.solver, laws, relax);
