@@ -17,6 +17,9 @@ foreach(suite unit physics cli)
       target_compile_definitions(test_${suite} PRIVATE CEMCD_EXE="$<TARGET_FILE:cemcd>")
       add_dependencies(test_${suite} cemcd)
     endif()
-    gtest_discover_tests(test_${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    # TIMEOUT catches a hang, it times nothing: the slowest test needs ~190 s of CPU
+    # (PaperTrends.CohesionlessSteadyStateFrictionIsPlausible) and, beside two long
+    # simulations on a 2-core machine, ran past 600 s of wall time twice.
+    gtest_discover_tests(test_${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500)
   endif()
 endforeach()
