@@ -10,6 +10,17 @@
 
 using namespace cemcd;
 
+namespace {
+// A free disk of radius 0.05 m at (0.5, 0.1) m, touching none of the tests' walls (y = 0, 0.4, 0.5).
+DiskDef one_disk() {
+  DiskDef disk;
+  disk.x = 0.5;
+  disk.y = 0.1;
+  disk.r = 0.05;
+  return disk;
+}
+}  // namespace
+
 TEST(Measure, WallStrainOfASimpleShearIsPureDistortion) {
   // Height unchanged, wall moved by half the height: gamma = 0.5, no volume
   // change, eps_1 - eps_3 = 2 sqrt(0 + (gamma / 2)^2) = gamma.
@@ -49,11 +60,7 @@ TEST(Measure, InertiaNumberAndWhereItIsUndefined) {
 TEST(Measure, SampleHeightAndWallStressNeedTheirWalls) {
   WorldDef def;
   def.periodic_width = 1.0;
-  DiskDef disk;
-  disk.x = 0.5;
-  disk.y = 0.1;
-  disk.r = 0.05;
-  def.disks.push_back(disk);
+  def.disks.push_back(one_disk());
   EXPECT_FALSE(sample_height(World(def)));
   def.bottom_wall = 0.0;
   EXPECT_FALSE(sample_height(World(def)));  // no top wall
@@ -69,11 +76,7 @@ TEST(Measure, SampleHeightAndWallStressNeedTheirWalls) {
 
 TEST(Measure, SampleStressNeedsAVolumeAndPStarAScale) {
   WorldDef def;
-  DiskDef disk;
-  disk.x = 0.5;
-  disk.y = 0.1;
-  disk.r = 0.05;
-  def.disks.push_back(disk);
+  def.disks.push_back(one_disk());
   def.bottom_wall = 0.0;
   def.top_wall = 0.4;
   EXPECT_FALSE(sample_stress(World(def), 1.0));  // not periodic: no sample volume
@@ -96,11 +99,7 @@ TEST(Measure, TopWallReadingGivesItsStrainsOnlyWithAReference) {
   def.periodic_width = 1.0;
   def.bottom_wall = 0.0;
   def.top_wall = 0.5;
-  DiskDef disk;
-  disk.x = 0.5;
-  disk.y = 0.1;
-  disk.r = 0.05;
-  def.disks.push_back(disk);
+  def.disks.push_back(one_disk());
   World w(def);
   const double x_shift0 = -0.25;  // the wall stands 0.25 m right of its reference
   EXPECT_FALSE(read_top_wall(World(WorldDef{}), 0.0, 0.5, 1.0, 0.01));  // no top wall

@@ -182,7 +182,6 @@ EngineSnapshot decode(const std::string& text) {
 }
 
 Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean) {
-  const WorldState& s = world.state();
   Row o;
   o.gamma = o.p_star = o.q_star = o.sxx = o.syy = o.sxy = o.syx = o.eps_p = o.eps_q = o.void_ratio = o.y_wall =
       o.x_wall = o.kappa = o.sigma_star = o.v_wall = o.wall_force_y = o.inertia_number = kNaN;
