@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cemcd/measure.hpp"
+
 namespace cemcd {
 
 const char* stage_kind_name(StageKind k) {
@@ -24,11 +26,6 @@ double default_step_fraction(StageKind k) {
     case StageKind::Shear: return 0.001;
   }
   return 0.01;
-}
-
-double wall_height(const World& world) {
-  const WorldState& s = world.state();
-  return s.top.y - s.bottom.y;
 }
 
 double rms_disk_speed(const World& world) {
@@ -65,11 +62,11 @@ double stage_max_time(const StageSpec& spec, const StageProgress& p) {
 }
 
 bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& p) {
-  return is_test_wall_stage(spec.kind) && wall_height(world) > stage_max_height_ratio(spec) * p.height0;
+  return is_test_wall_stage(spec.kind) && *sample_height(world) > stage_max_height_ratio(spec) * p.height0;
 }
 
 double stage_gamma(const World& world, const StageProgress& p) {
-  return (world.state().top.x_shift - p.x_shift0) / wall_height(world);
+  return (world.state().top.x_shift - p.x_shift0) / *sample_height(world);
 }
 
 namespace {
@@ -89,7 +86,7 @@ StageProgress begin_stage(World& world, const StageSpec& spec, const ProtocolLaw
   StageProgress p;
   p.kind = spec.kind;
   p.time0 = world.time();
-  p.height0 = wall_height(world);
+  p.height0 = *sample_height(world);  // require_box: both walls exist
   p.x_shift0 = s.top.x_shift;
   p.sigma_wall = spec.sigma_star * laws.stress_scale;
   const double rho = s.density;

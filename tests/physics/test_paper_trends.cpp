@@ -109,7 +109,7 @@ ShearTest shear(const Built& b, const ProtocolLaws& laws, double sigma_star, dou
     if (g < next) continue;
     next += 0.005;
     const Principal pr = principal(stress_tensor(w, *sample_volume(w)));
-    const double eyy = -(wall_height(w) - p.height0) / p.height0;  // compression positive
+    const double eyy = -(*sample_height(w) - p.height0) / p.height0;  // compression positive
     t.history.push_back({g, eyy, std::sqrt(eyy * eyy + g * g), p_star(pr, kScale), q_star(pr, kScale)});
     t.kappa.push_back(count_contacts(w).kappa);
   }

@@ -84,7 +84,7 @@ struct WallStrain {
 WallStrain wall_strain(double y_wall_m, double y_wall0_m, double x_wall_m);
 
 // Height of the top wall above the bottom wall, m; empty without two walls
-// (protocol.hpp's wall_height: the same for a stage, which has both).
+// (a stage has both: begin_stage checks).
 std::optional<double> sample_height(const World& world);
 
 // Imposed stress of the top wall, Pa, while it is stress-controlled.

@@ -114,8 +114,6 @@ double stage_max_time(const StageSpec& spec, const StageProgress& progress);
 bool stage_torn(const World& world, const StageSpec& spec, const StageProgress& progress);
 // Shear strain of the stage so far: (x_shift - x_shift0) / height.
 double stage_gamma(const World& world, const StageProgress& progress);
-// Height of the top wall above the bottom wall, m.
-double wall_height(const World& world);
 // Mass-weighted rms speed of the free disks, m/s: the equilibrium criterion's
 // measure, robust to a few rattlers (a spinning loose cluster in a pore keeps
 // its energy for ever).
