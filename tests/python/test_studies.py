@@ -4,6 +4,7 @@ source run), the plots and the report run on a tiny synthetic study, and the
 band/yield fields are read from a real summary.json. Fast (< 30 s)."""
 import json
 import math
+import re
 import shutil
 import subprocess
 import sys
@@ -220,6 +221,51 @@ def test_steady_verdicts_initial_peak_and_localization(tmp_path):
     assert "**agrees**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.48)." in text
     assert ("**agrees**: kappa decays faster at higher sigma*: kappa in the band at the end (the same gamma) falls "
             "with sigma*: 0.4 at 0.02, 0.3 at 0.08, 0.2 at 0.15, 0.1 at 0.3.") in text
+
+
+def _two_profiles(out: Path, name: str, lo0: float, hi0: float, lo1: float, hi1: float):
+    """Profiles at gamma 1 and 2 of a fake steady shear (y_wall 0.25, <d> 0.01: 25 <d> high) whose first unit of
+    gamma sheared the band [lo0, hi0] of y / y_wall and whose second shears [lo1, hi1]; the steady part from 1."""
+    d = out / "runs" / name
+    summ = json.loads((d / "summary.json").read_text())
+    shear = summ["stages"][-1]
+    shear["steady_gamma_from"] = {"value": 1.0, "unit": "dimensionless"}
+    shear["band_thickness"] = {"value": 0.01 * shear["band_thickness_d"]["value"], "unit": "m"}
+    (d / "summary.json").write_text(json.dumps(summ))
+    lines = ["stage,gamma,layer,y_lo,y_hi,y_over_ywall,x_over_xwall,void_ratio,kappa,n_disks,n_contacts,n_bonded"]
+    for g in (1.0, 2.0):
+        for k in range(100):
+            y = (k + 0.5) / 100
+            u = (np.clip((y - lo0) / (hi0 - lo0), 0, 1) + np.clip((y - lo1) / (hi1 - lo1), 0, 1) * (g - 1)) / g
+            lines.append(f"1,{g},{k},{0.0025 * k},{0.0025 * (k + 1)},{y},{u},0.3,0.1,10,10,1")
+    (d / "profile.csv").write_text("\n".join(lines) + "\n")
+
+
+def test_localization_verdict_from_the_increments(tmp_path):
+    # The final profile sums the whole shear: a band that narrows late still reads wide there (homogeneous by
+    # the cumulative rule), while the increments of the steady part show where the sample shears at the end.
+    _fake_study(tmp_path)
+    for n, band in (("steady_cem_s0.02", 10.0), ("steady_cem_s0.08", 12.0), ("steady_cem_s0.15", 24.0),
+                    ("steady_cem_s0.3", 24.0)):
+        _steady_shape(tmp_path, n, lambda g: 0.02, band, 0.02)
+    _two_profiles(tmp_path, "steady_cem_s0.02", 0.3, 0.5, 0.3, 0.5)   # one thin band throughout
+    _two_profiles(tmp_path, "steady_cem_s0.08", 0.3, 0.5, 0.3, 0.5)
+    _two_profiles(tmp_path, "steady_cem_s0.15", 0.0, 1.0, 0.1, 0.3)   # homogeneous first, then a thin band
+    _two_profiles(tmp_path, "steady_cem_s0.3", 0.0, 1.0, 0.0, 1.0)    # homogeneous throughout
+    text = report.write_report(tmp_path).read_text()
+    # The cumulative rule reads H / height from summary.json (24 of 25 <d>): homogeneous at 0.15 and 0.3.
+    assert "**agrees**: homogeneous at sigma* = 0.15 (H / height 0.96), 0.3 (H / height 0.96)." in text
+    # The increments: cemcd's 10-90 % rule gives a ramp's width (test below): 0.2 of the height, or all of it.
+    loc = re.search(r"\*\*agrees\*\*: from the increments of the steady part: localized at sigma\* = "
+                    r"0.02 \(H / height ([0-9.]+)\), 0.08 \(H / height ([0-9.]+)\)\.", text)
+    assert loc and all(float(x) == pytest.approx(0.2, abs=0.02) for x in loc.groups()), text
+    hom = re.search(r"\*\*does not agree\*\*: from the increments of the steady part: homogeneous at sigma\* = "
+                    r"0.15 \(H / height ([0-9.]+)\), 0.3 \(H / height ([0-9.]+)\)\.", text)
+    assert hom and float(hom[1]) == pytest.approx(0.2, abs=0.02) and float(hom[2]) == pytest.approx(1.0, abs=0.03)
+    # Once the band at 0.15 stays wide, the increments agree with the paper there too.
+    _two_profiles(tmp_path, "steady_cem_s0.15", 0.0, 1.0, 0.0, 1.0)
+    text = report.write_report(tmp_path).read_text()
+    assert "**agrees**: from the increments of the steady part: homogeneous at sigma* = 0.15" in text
 
 
 def test_band_rule_and_incremental_band(tmp_path):
