@@ -319,22 +319,17 @@ def section_fig13_18(st, R, L):
         frac = {r[2]: r[3] / sample_height_d(st, r[0]) for r in cem}
         L.append("- here, the band over the sample's height at the end (H / height; localized below "
                  f"{LOCALIZED_FRACTION:g}): " + ", ".join(f"{f(x)} at sigma* = {s:g}" for s, x in frac.items()) + ".")
-        for ref_id, localized in (("band_localized_low_sigma", True), ("band_homogeneous_high_sigma", False)):
-            sig = [s for s in R.d[ref_id]["conditions"]["sigma_star"] if s in frac]
-            if sig:
-                ok = all((frac[s] < LOCALIZED_FRACTION) == localized for s in sig)
-                _verdict(L, ok if all(frac[s] == frac[s] for s in sig) else None,
-                         f"{'localized' if localized else 'homogeneous'} at sigma* = "
-                         + ", ".join(f"{s:g} (H / height {f(frac[s])})" for s in sig) + ".")
         # The final profile sums the whole shear, so a band that narrows late still reads wide there;
         # the increments of the steady part (Fig. 16) say where the sample shears at the end.
         frac_now = {r[2]: r[12] / sample_height_d(st, r[0]) for r in cem if r[12] == r[12]}
-        for ref_id, localized in (("band_localized_low_sigma", True), ("band_homogeneous_high_sigma", False)):
-            sig = [s for s in R.d[ref_id]["conditions"]["sigma_star"] if s in frac_now]
-            if sig:
-                _verdict(L, all((frac_now[s] < LOCALIZED_FRACTION) == localized for s in sig),
-                         f"from the increments of the steady part: {'localized' if localized else 'homogeneous'} "
-                         "at sigma* = " + ", ".join(f"{s:g} (H / height {f(frac_now[s])})" for s in sig) + ".")
+        for label, fr in (("", frac), ("from the increments of the steady part: ", frac_now)):
+            for ref_id, localized in (("band_localized_low_sigma", True), ("band_homogeneous_high_sigma", False)):
+                sig = [s for s in R.d[ref_id]["conditions"]["sigma_star"] if s in fr]
+                if sig:
+                    ok = all((fr[s] < LOCALIZED_FRACTION) == localized for s in sig)
+                    _verdict(L, ok if all(fr[s] == fr[s] for s in sig) else None,
+                             f"{label}{'localized' if localized else 'homogeneous'} at sigma* = "
+                             + ", ".join(f"{s:g} (H / height {f(fr[s])})" for s in sig) + ".")
     _fig(L, "fig16_band_thickness", "Fig. 16: band thickness H/<d> and inertia number")
     L.append(f"- paper: H/<d> ~ {R.value('band_thickness_min')} as sigma* -> 0, growing linearly with sigma* up to "
              f"the sample thickness ({R.value('band_thickness_max')} <d>); I = {R.value('inertia_number_at_0p02')} "
