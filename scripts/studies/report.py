@@ -60,6 +60,14 @@ def _holds_for_all(values, test):
     return all(test(v) for v in values)
 
 
+def _holds_at_each(values, test):
+    """`_holds_for_all` over {sigma*: value}, and the text that names where it fails ("; not at 0.08, 0.15"):
+    the paper's claims cover several sigma* at once, and a failing verdict should say which."""
+    ok = _holds_for_all(list(values.values()), test)
+    fails = [s for s, v in values.items() if not test(v)]
+    return ok, (f"; not at {', '.join(f'{s:g}' for s in fails)}" if ok is False else "")
+
+
 def section_fig08(st, R, L):
     _fig(L, "fig08_void_ratio", "Fig. 8: void ratio after densification")
     h, rows = plots.data_fig08(st)
@@ -290,13 +298,13 @@ def section_fig13_18(st, R, L):
                            for s, q, g, _, qs in early) +
                  (f"; the series has a row every gamma ~{f(early[0][3])}, so a peak narrower than that (the "
                   "yield tests') is not seen here." if early and early[0][3] == early[0][3] else "."))
-        low = [q / qs if qs else nan for s, q, g, _, qs in early if s <= 0.15]
-        _verdict(L, _holds_for_all(low, lambda x: x > 1.1),
-                 "an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15.")
-        high = [q / qs if qs else nan for s, q, g, _, qs in early if s > 0.15]
+        low = {s: q / qs if qs else nan for s, q, g, _, qs in early if s <= 0.15}
+        ok, where = _holds_at_each(low, lambda x: x > 1.1)
+        _verdict(L, ok, f"an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15{where}.")
+        high = {s: q / qs if qs else nan for s, q, g, _, qs in early if s > 0.15}
         if high:
-            _verdict(L, _holds_for_all(high, lambda x: x <= 1.1),
-                     "no initial peak (ratio <= 1.1) at sigma* > 0.15 (damaged in confinement).")
+            ok, where = _holds_at_each(high, lambda x: x <= 1.1)
+            _verdict(L, ok, f"no initial peak (ratio <= 1.1) at sigma* > 0.15{where} (damaged in confinement).")
         vol = [(r[2], r[10]) for r in cem]
         _verdict(L, all(b[1] <= a[1] + 1e-3 for a, b in zip(vol, vol[1:])) if len(vol) >= 2 else None,
                  "steady void ratio (volume) larger at lower sigma*: " + ", ".join(f"{f(b)} at {a:g}" for a, b in vol)
@@ -326,10 +334,10 @@ def section_fig13_18(st, R, L):
             for ref_id, localized in (("band_localized_low_sigma", True), ("band_homogeneous_high_sigma", False)):
                 sig = [s for s in R.d[ref_id]["conditions"]["sigma_star"] if s in fr]
                 if sig:
-                    ok = all((fr[s] < LOCALIZED_FRACTION) == localized for s in sig)
-                    _verdict(L, ok if all(fr[s] == fr[s] for s in sig) else None,
-                             f"{label}{'localized' if localized else 'homogeneous'} at sigma* = "
-                             + ", ".join(f"{s:g} (H / height {f(fr[s])})" for s in sig) + ".")
+                    ok, where = _holds_at_each({s: fr[s] for s in sig},
+                                               lambda x: (x < LOCALIZED_FRACTION) == localized)
+                    _verdict(L, ok, f"{label}{'localized' if localized else 'homogeneous'} at sigma* = "
+                             + ", ".join(f"{s:g} (H / height {f(fr[s])})" for s in sig) + f"{where}.")
     _fig(L, "fig16_band_thickness", "Fig. 16: band thickness H/<d> and inertia number")
     L.append(f"- paper: H/<d> ~ {R.value('band_thickness_min')} as sigma* -> 0, growing linearly with sigma* up to "
              f"the sample thickness ({R.value('band_thickness_max')} <d>); I = {R.value('inertia_number_at_0p02')} "
@@ -405,7 +413,8 @@ def section_fig13_18(st, R, L):
                 ends.append((r[2], k0, st.value(r[0], "shear", "band_kappa")))
         L.append("- here kappa in the band (first row -> end): " +
                  ", ".join(f"sigma* {a:g}: {f(b)} -> {f(c)}" for a, b, c in ends) + ".")
-        _verdict(L, all(c < 0.1 for _, _, c in ends), "kappa in the band below 0.1 at the end.")
+        ok, where = _holds_at_each({a: c for a, _, c in ends}, lambda c: c < 0.1)
+        _verdict(L, ok, f"kappa in the band below 0.1 at the end{where}.")
         # Every test starts fully bonded and ends at the same gamma: a faster decay leaves a lower kappa there.
         _verdict(L, all(b[2] < a[2] for a, b in zip(ends, ends[1:])) if len(ends) >= 2 else None,
                  "kappa decays faster at higher sigma*: kappa in the band at the end (the same gamma) falls with "

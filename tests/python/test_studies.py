@@ -205,10 +205,10 @@ def test_steady_verdicts_initial_peak_and_localization(tmp_path):
     assert report.sample_height_d(st, "steady_cem_s0.02") == pytest.approx(25.0)
     text = report.write_report(tmp_path).read_text()
     # At 0.08 the largest q* (0.03 at gamma 0.6) is 1.5 x the steady q*, but there is no initial peak.
-    assert "**does not agree**: an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15." in text
+    assert "**does not agree**: an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15; not at 0.08, 0.15." in text
     assert "sigma* 0.02: 3 (q* 0.03 at gamma 0.01)" in text and "sigma* 0.08: 0.5 (q* 0.01" in text
     assert "**agrees**: no initial peak (ratio <= 1.1) at sigma* > 0.15" in text
-    assert "**does not agree**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.88)." in text
+    assert "**does not agree**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.88); not at 0.08." in text
     assert "**agrees**: homogeneous at sigma* = 0.15 (H / height 0.96), 0.3 (H / height 0.96)." in text
     assert "**does not agree**: kappa decays faster at higher sigma*" in text  # the same band kappa everywhere
     # With an initial peak at 0.08 and 0.15 and a thin band at 0.08 too, both verdicts turn.
@@ -221,6 +221,8 @@ def test_steady_verdicts_initial_peak_and_localization(tmp_path):
     assert "**agrees**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.48)." in text
     assert ("**agrees**: kappa decays faster at higher sigma*: kappa in the band at the end (the same gamma) falls "
             "with sigma*: 0.4 at 0.02, 0.3 at 0.08, 0.2 at 0.15, 0.1 at 0.3.") in text
+    # A claim over several sigma* that fails names where: 0.1 at 0.3 is not below 0.1 either.
+    assert "**does not agree**: kappa in the band below 0.1 at the end; not at 0.02, 0.08, 0.15, 0.3." in text
 
 
 def _two_profiles(out: Path, name: str, lo0: float, hi0: float, lo1: float, hi1: float):
@@ -260,7 +262,7 @@ def test_localization_verdict_from_the_increments(tmp_path):
                     r"0.02 \(H / height ([0-9.]+)\), 0.08 \(H / height ([0-9.]+)\)\.", text)
     assert loc and all(float(x) == pytest.approx(0.2, abs=0.02) for x in loc.groups()), text
     hom = re.search(r"\*\*does not agree\*\*: from the increments of the steady part: homogeneous at sigma\* = "
-                    r"0.15 \(H / height ([0-9.]+)\), 0.3 \(H / height ([0-9.]+)\)\.", text)
+                    r"0.15 \(H / height ([0-9.]+)\), 0.3 \(H / height ([0-9.]+)\); not at 0.15\.", text)
     assert hom and float(hom[1]) == pytest.approx(0.2, abs=0.02) and float(hom[2]) == pytest.approx(1.0, abs=0.03)
     # Once the band at 0.15 stays wide, the increments agree with the paper there too.
     _two_profiles(tmp_path, "steady_cem_s0.15", 0.0, 1.0, 0.0, 1.0)
