@@ -218,12 +218,11 @@ def section_fig11_12(st, R, L):
     dil = {r[1]: r[8] for r in rows}   # d eps_p < 0: dilation (compression positive)
     low = [s for s in (-0.1, 0.0) if s in dil]
     high = [s for s in (0.1, 0.2) if s in dil]
-    if low:
-        _verdict(L, all(dil[s] < 0 for s in low),
-                 "dilation at yield at sigma* = " + ", ".join(f"{s:g} (d eps_p = {f(dil[s])})" for s in low) + ".")
-    if high:
-        _verdict(L, all(dil[s] > 0 for s in high),
-                 "contraction at yield at sigma* = " + ", ".join(f"{s:g} (d eps_p = {f(dil[s])})" for s in high) + ".")
+    for sig, word, test in ((low, "dilation", lambda x: x < 0), (high, "contraction", lambda x: x > 0)):
+        if sig:
+            ok, where = _holds_at_each({s: dil[s] for s in sig}, test)
+            _verdict(L, ok, f"{word} at yield at sigma* = "
+                     + ", ".join(f"{s:g} (d eps_p = {f(dil[s])})" for s in sig) + f"{where}.")
     pts = sorted([(r[5], r[6]) for r in rows if not math.isnan(r[5])])
     if len(pts) >= 3:
         p, q = np.array(pts).T
