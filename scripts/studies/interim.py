@@ -10,6 +10,9 @@ It reads only. A run in progress is read from runs/NAME/series.csv.tmp and
 profile.csv.tmp, which cemcd flushes at each checkpoint (their last line may
 be half written: it is left out), and is labelled "in progress, gamma <= G".
 The report (report.py) judges finished runs only; nothing here enters it.
+kappa is left empty for a cohesionless run: its "bonds" have zero strength (h = sigma_a = 0), so the
+fraction cemented that cemcd counts for it (contacts never pulled or slid since construction) is not the
+paper's kappa.
 """
 from __future__ import annotations
 
@@ -31,9 +34,16 @@ from results_io import Study, _num, write_csv  # noqa: E402
 
 CURVE_COLUMNS = ["gamma", "p_star", "q_star", "V_over_V0", "void_ratio", "kappa", "band_kappa",
                  "band_thickness_d", "band_void_ratio"]
-PANELS = [("q_star", "q*"), ("p_star", "p*"), ("V_over_V0", "V/V0"), ("kappa", "kappa (whole sample)"),
+PANELS = [("q_star", "q*"), ("p_star", "p*"), ("V_over_V0", "V/V0"), ("kappa", "kappa (whole sample; cemented only)"),
           ("band_thickness_d", "band thickness H/<d>"), ("band_void_ratio", "void ratio in the band")]
 PROFILE_COLUMNS = ["y_over_ywall", "x_over_xwall", "void_ratio", "kappa"]
+KAPPA_COLUMNS = {"kappa", "band_kappa"}  # undefined for a cohesionless run (module docstring)
+
+
+def without_kappa(columns: list[str], rows: list[list[float]]) -> list[list[float]]:
+    """rows with their kappa columns set to nan (written empty, as SPEC writes an undefined quantity)."""
+    drop = [i for i, k in enumerate(columns) if k in KAPPA_COLUMNS]
+    return [[float("nan") if i in drop else x for i, x in enumerate(r)] for r in rows]
 
 
 def complete_rows(path: Path) -> list[dict]:
@@ -115,17 +125,22 @@ def make(out: Path) -> list[Path]:
     names = st.names("steady")
     curves = {n: run_curves(st, n) for n in names}
     curves = {n: c for n, c in curves.items() if c[1]}
+    coh = {n for n in curves if st.meta(n).get("material") == "coh"}
+    curves = {n: (state, without_kappa(CURVE_COLUMNS, rs) if n in coh else rs) for n, (state, rs) in curves.items()}
     rows = [[n, st.meta(n).get("sigma_star"), st.meta(n).get("material"), state, *r]
             for n, (state, rs) in curves.items() for r in rs]
     header = ["run", "sigma_star", "material", "state"] + CURVE_COLUMNS
     write_csv(d / "steady_shears.csv", header, rows)
     cem = sorted({st.meta(n).get("sigma_star") for n in curves if st.meta(n).get("material") == "cem"})
-    cmap = plt.get_cmap("viridis")
-    color = {s: cmap(i / max(1, len(cem) - 1)) for i, s in enumerate(cem)}
+    coh_s = sorted({st.meta(n).get("sigma_star") for n in coh})
+    cmap, greys = plt.get_cmap("viridis"), plt.get_cmap("Greys")
+    color = {("cem", s): cmap(i / max(1, len(cem) - 1)) for i, s in enumerate(cem)}
+    # Cohesionless: dashed, grey to black with sigma*, so that two of them can be told apart.
+    color.update({("coh", s): greys(0.45 + 0.55 * i / max(1, len(coh_s) - 1)) for i, s in enumerate(coh_s)})
 
     def style(n):
-        coh = st.meta(n).get("material") == "coh"
-        return dict(color="k" if coh else color[st.meta(n).get("sigma_star")], ls="--" if coh else "-", lw=0.8)
+        m = st.meta(n)
+        return dict(color=color[(m.get("material"), m.get("sigma_star"))], ls="--" if n in coh else "-", lw=0.8)
 
     fig, axs = plt.subplots(2, 3, figsize=(13, 7))
     for n, (state, rs) in curves.items():
@@ -148,6 +163,8 @@ def make(out: Path) -> list[Path]:
         g, layers = run_profile(st, n, state)
         if not layers:
             continue
+        if n in coh:
+            layers = without_kappa(PROFILE_COLUMNS, layers)
         prows += [[n, st.meta(n).get("sigma_star"), st.meta(n).get("material"), state, g, *lay] for lay in layers]
         a = np.array(layers)
         ax.plot(a[:, 1], a[:, 0], marker="o", ms=2, label=f"{label(st, n, '', g)}, gamma = {g:.2f}"

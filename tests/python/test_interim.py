@@ -28,6 +28,7 @@ def make_study(tmp_path):
     runs = [{"name": "done", "study": "steady", "deps": [], "meta": {"material": "cem", "sigma_star": 0.02}},
             {"name": "going", "study": "steady", "deps": [], "meta": {"material": "cem", "sigma_star": 0.08}},
             {"name": "fresh", "study": "steady", "deps": [], "meta": {"material": "coh", "sigma_star": 0.1}},
+            {"name": "coh", "study": "steady", "deps": [], "meta": {"material": "coh", "sigma_star": 0.02}},
             {"name": "other", "study": "yield", "deps": [], "meta": {"material": "cem", "sigma_star": 0.0}}]
     (out / "cases").mkdir(parents=True)
     (out / "study.json").write_text(json.dumps({"scale": "small", "runs": runs}))
@@ -48,6 +49,11 @@ def make_study(tmp_path):
                                       "3,2,shear,0.2,0.08,0.03,0.44,0.8,0.6,0.5,62,0.29\n"
                                       "4,3,shear,0.3,0.0")  # being written
     (g / "profile.csv.tmp").write_text(PROFILE + profile(0.1, 0.9, 5) + profile(0.2, 0.8, 5, of=3))  # cut
+    c = out / "runs" / "coh"
+    c.mkdir()
+    (c / "series.csv.tmp").write_text(SERIES + "1,0,confine,0,0.1,0,0.2,1.0,0.9,0.9,,\n"
+                                      "2,1,shear,0.1,0.1,0.03,0.21,0.99,0.03,0.02,55,0.22\n")
+    (c / "profile.csv.tmp").write_text(PROFILE + profile(0.1, 0.99, 4))
     return out
 
 
@@ -65,17 +71,23 @@ def test_runs_in_progress_are_drawn_to_their_last_whole_row_and_profile(tmp_path
     by = {}
     for r in rows:
         by.setdefault(r["run"], []).append(r)
-    assert sorted(by) == ["done", "going"]  # "fresh" has written nothing yet; "other" is not a steady shear
+    assert sorted(by) == ["coh", "done", "going"]  # "fresh" has written nothing yet; "other" is not a steady shear
     assert {r["state"] for r in by["done"]} == {"done"} and {r["state"] for r in by["going"]} == {"in progress"}
     assert [float(r["gamma"]) for r in by["going"]] == [0.1, 0.2]  # the half-written row left out
     assert [float(r["V_over_V0"]) for r in by["going"]] == [0.9, 0.8]  # y_wall / its value at the confinement's end
     assert [float(r["V_over_V0"]) for r in by["done"]] == [0.95, 0.9]
     assert [float(r["band_thickness_d"]) for r in by["going"]] == [60, 62]
+    assert [float(r["kappa"]) for r in by["going"]] == [0.7, 0.6]
+    # A cohesionless run's bonds have zero strength: its kappa is not the paper's, written empty.
+    assert [(r["kappa"], r["band_kappa"], float(r["q_star"])) for r in by["coh"]] == [("", "", 0.03)]
     prof = read(out / "interim" / "steady_profiles.csv")
     going = [r for r in prof if r["run"] == "going"]
     assert {float(r["gamma"]) for r in going} == {0.1} and len(going) == 5  # the cut profile at 0.2 left out
     done = [r for r in prof if r["run"] == "done"]
     assert {float(r["gamma"]) for r in done} == {1.0} and len(done) == 4
+    assert {r["kappa"] for r in done} == {"0.5"}
+    coh = [r for r in prof if r["run"] == "coh"]
+    assert len(coh) == 4 and {r["kappa"] for r in coh} == {""} and {r["void_ratio"] for r in coh} == {"0.3"}
     after = {str(p): p.read_bytes() for p in (out / "runs").rglob("*") if p.is_file()}
     assert after == before
 
