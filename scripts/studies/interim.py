@@ -11,7 +11,7 @@ profile.csv.tmp, which cemcd flushes at each checkpoint (their last line may
 be half written: it is left out), and is labelled "in progress, gamma <= G".
 The report (report.py) judges finished runs only; nothing here enters it.
 kappa is left empty for a cohesionless run: its "bonds" have zero strength (h = sigma_a = 0), so the
-fraction cemented that cemcd counts for it (contacts never pulled or slid since construction) is not the
+fraction that cemcd still counts as bonded for it (zero-strength bonds not yet broken) is not the
 paper's kappa.
 """
 from __future__ import annotations
