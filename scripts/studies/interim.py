@@ -131,7 +131,7 @@ def make(out: Path) -> list[Path]:
             for n, (state, rs) in curves.items() for r in rs]
     header = ["run", "sigma_star", "material", "state"] + CURVE_COLUMNS
     write_csv(d / "steady_shears.csv", header, rows)
-    cem = sorted({st.meta(n).get("sigma_star") for n in curves if st.meta(n).get("material") == "cem"})
+    cem = sorted({st.meta(n).get("sigma_star") for n in curves if n not in coh})
     coh_s = sorted({st.meta(n).get("sigma_star") for n in coh})
     cmap, greys = plt.get_cmap("viridis"), plt.get_cmap("Greys")
     color = {("cem", s): cmap(i / max(1, len(cem) - 1)) for i, s in enumerate(cem)}
