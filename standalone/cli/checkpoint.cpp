@@ -30,7 +30,7 @@ static_assert(sizeof(Vec2) == 16);
 static_assert(sizeof(Wall) == 48);
 static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 72);
+static_assert(sizeof(SolverSettings) == 80);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
@@ -60,6 +60,7 @@ template <class A> void fields(A& a, SolverSettings& s) {
   a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin); a(s.creep_correction);
   if (a.version() >= 5) a(s.extrapolate);  // version 4: plain NLGS (0)
   if (a.version() >= 6) a(s.threads);      // versions 4, 5: one thread (1)
+  if (a.version() >= 8) a(s.warm_start);   // versions 4-7: full warm start (1)
 }
 template <class A> void fields(A& a, SolverBody& b) {
   a(b.vx); a(b.vy); a(b.w); a(b.imx); a(b.imy); a(b.iI); a(b.r);
@@ -133,11 +134,13 @@ class Saver {
       fields(*this, const_cast<T&>(v));  // fields() only reads through a Saver
     }
   }
+  explicit Saver(std::uint32_t version) : version_(version) {}
   ByteWriter& writer() { return w_; }
-  std::uint32_t version() const { return kCheckpointVersion; }
+  std::uint32_t version() const { return version_; }
 
  private:
   ByteWriter w_;
+  std::uint32_t version_;
 };
 
 class Loader {
@@ -193,12 +196,14 @@ std::uint64_t case_hash(const std::string& text) {
 }
 
 std::string encode_checkpoint(std::uint64_t hash, const WorldState& world, const RunBook& book) {
-  Saver payload;
+  // The oldest version that holds the state (checkpoint.hpp: kVersionWithoutWarmStart).
+  const std::uint32_t version = world.solver.warm_start == 1.0 ? kVersionWithoutWarmStart : kCheckpointVersion;
+  Saver payload(version);
   payload(world);
   payload(book);
   ByteWriter out;
   out.put_bytes(kMagic, sizeof kMagic);
-  out.put(kCheckpointVersion);
+  out.put(version);
   out.put(kByteOrder);
   out.put(hash);
   out.put<std::uint64_t>(payload.writer().bytes().size());

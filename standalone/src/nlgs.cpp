@@ -215,6 +215,11 @@ void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vec
   });
 }
 
+void scale_impulses(WorldState& s, double fraction) {
+  for (Contact& ct : s.contacts)
+    for (double& p : ct.impulse) p *= fraction;
+}
+
 void warm_start_parts(const WorldState& s, const std::vector<Constraint>& cs, const Parts& parts,
                       std::vector<SolverBody>& bodies, bool parallel) {
   for_each_part(parts, parallel, [&](int, std::size_t b, std::size_t e) {

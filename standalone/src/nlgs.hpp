@@ -34,6 +34,10 @@ void prepare(WorldState& s, std::vector<Constraint>& cs);
 // Apply the starting impulses to the free velocities.
 void warm_start(const WorldState& s, const std::vector<Constraint>& cs, std::vector<SolverBody>& bodies);
 
+// Multiplies every contact's accumulated impulse by `fraction` (solver.warm_start
+// < 1), before the warm start applies them.
+void scale_impulses(WorldState& s, double fraction);
+
 // warm_start() over a split (parts.hpp), in the order of sweep_parts.
 void warm_start_parts(const WorldState& s, const std::vector<Constraint>& cs, const Parts& parts,
                       std::vector<SolverBody>& bodies, bool parallel = true);

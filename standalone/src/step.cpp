@@ -32,11 +32,13 @@ StepReport World::step() {
     m.neighbours_valid = true;
   }
 
-  // 2. free velocities, 3. prepare, 4. warm start
+  // 2. free velocities, 3. prepare, 4. warm start (from solver.warm_start of
+  //    the last step's impulses)
   detail::free_velocities(s);
   const bool follow = st.extrapolate > 0.0;
   if (follow) m.free_bodies = s.disks.solver;
   detail::prepare(s, m.constraints);
+  if (st.warm_start != 1.0) detail::scale_impulses(s, st.warm_start);
   const detail::Passes passes(s, m.constraints, m.parts);
   passes.warm_start();
   const detail::SolveLaws& laws = passes.laws;

@@ -33,6 +33,29 @@ void check_law(const ContactLaw& law, const std::string& table) {
           "got " + num(law.mu_r) + ", expected a rolling friction coefficient >= 0");
 }
 
+// The solver settings, as set at construction or later (set_solver: a
+// `sample.from` case's settings, a YADE engine's attributes).
+void check_solver(const SolverSettings& s) {
+  require(std::isfinite(s.dt) && s.dt > 0.0, "solver.dt", "got " + num(s.dt) + ", expected a time step > 0 s");
+  require(std::isfinite(s.tol) && s.tol > 0.0, "solver.tol", "got " + num(s.tol) + ", expected a tolerance > 0");
+  require(std::isfinite(s.tol_max) && s.tol_max > 0.0, "solver.tol_max",
+          "got " + num(s.tol_max) + ", expected a tolerance > 0");
+  require(s.max_iter >= 1, "solver.max_iter", "got " + std::to_string(s.max_iter) + ", expected >= 1");
+  require(s.check_every >= 1, "solver.check_every", "got " + std::to_string(s.check_every) + ", expected >= 1");
+  require(std::isfinite(s.relax) && s.relax > 0.0 && s.relax < 2.0, "solver.relax",
+          "got " + num(s.relax) + ", expected an over-relaxation factor in (0, 2)");
+  require(std::isfinite(s.creep_correction) && s.creep_correction >= 0.0 && s.creep_correction <= 1.0,
+          "solver.creep_correction", "got " + num(s.creep_correction) + ", expected a fraction in [0, 1]");
+  require(std::isfinite(s.extrapolate) && s.extrapolate >= 0.0, "solver.extrapolate",
+          "got " + num(s.extrapolate) + ", expected the largest move along an NLGS drift in sweeps, >= 0 (0: off)");
+  require(std::isfinite(s.warm_start) && s.warm_start >= 0.0 && s.warm_start <= 1.0, "solver.warm_start",
+          "got " + num(s.warm_start) + ", expected a fraction of the last step's impulses in [0, 1]");
+  require(s.threads >= 1 && s.threads <= 64, "solver.threads",
+          "got " + std::to_string(s.threads) + ", expected a number of NLGS threads in [1, 64]");
+  require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
+          "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
+}
+
 void check_definition(const WorldDef& def) {
   require(std::isfinite(def.gravity.x) && std::isfinite(def.gravity.y), "world.gravity",
           "expected two finite numbers (m/s^2)");
@@ -56,23 +79,7 @@ void check_definition(const WorldDef& def) {
           "got " + num(k.delta_c) + ", expected a creation gap / l >= 0");
   require(std::isfinite(k.omega) && k.omega > 0.0, "contact.omega",
           "got " + num(k.omega) + ", expected a rupture zone radius / l > 0");
-  const SolverSettings& s = def.solver;
-  require(std::isfinite(s.dt) && s.dt > 0.0, "solver.dt", "got " + num(s.dt) + ", expected a time step > 0 s");
-  require(std::isfinite(s.tol) && s.tol > 0.0, "solver.tol", "got " + num(s.tol) + ", expected a tolerance > 0");
-  require(std::isfinite(s.tol_max) && s.tol_max > 0.0, "solver.tol_max",
-          "got " + num(s.tol_max) + ", expected a tolerance > 0");
-  require(s.max_iter >= 1, "solver.max_iter", "got " + std::to_string(s.max_iter) + ", expected >= 1");
-  require(s.check_every >= 1, "solver.check_every", "got " + std::to_string(s.check_every) + ", expected >= 1");
-  require(std::isfinite(s.relax) && s.relax > 0.0 && s.relax < 2.0, "solver.relax",
-          "got " + num(s.relax) + ", expected an over-relaxation factor in (0, 2)");
-  require(std::isfinite(s.creep_correction) && s.creep_correction >= 0.0 && s.creep_correction <= 1.0,
-          "solver.creep_correction", "got " + num(s.creep_correction) + ", expected a fraction in [0, 1]");
-  require(std::isfinite(s.extrapolate) && s.extrapolate >= 0.0, "solver.extrapolate",
-          "got " + num(s.extrapolate) + ", expected the largest move along an NLGS drift in sweeps, >= 0 (0: off)");
-  require(s.threads >= 1 && s.threads <= 64, "solver.threads",
-          "got " + std::to_string(s.threads) + ", expected a number of NLGS threads in [1, 64]");
-  require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
-          "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
+  check_solver(def.solver);
 
   double rmax = 0.0;
   for (std::size_t k2 = 0; k2 < def.disks.size(); ++k2) {
@@ -98,7 +105,7 @@ void check_definition(const WorldDef& def) {
     rmax = std::max(rmax, d.r);
   }
   if (def.periodic_width && !def.disks.empty())
-    require(*def.periodic_width > 2.0 * (2.0 * rmax) * (1.0 + s.verlet_margin), "world.periodic_width",
+    require(*def.periodic_width > 2.0 * (2.0 * rmax) * (1.0 + def.solver.verlet_margin), "world.periodic_width",
             "got " + num(*def.periodic_width) + ", expected more than twice the largest diameter (" +
                 num(2.0 * rmax) + " m) plus the detection margin");
 }
@@ -204,6 +211,7 @@ void World::set_kinetics(const BondKinetics& k) {
   s.kinetics = k;
 }
 void World::set_solver(const SolverSettings& st) {
+  check_solver(st);
   WorldState& s = impl_->s;
   // Stored impulses are forces x dt: rescale them so that the reported forces
   // and the next warm start stay the same when the time step changes.

@@ -88,6 +88,25 @@ TEST(cli_checkpoint, RoundTripAndBitIdenticalContinuation) {
   EXPECT_EQ(a.progress.steps, pb.steps);
 }
 
+TEST(cli_checkpoint, WarmStartNeedsVersion8AndTheDefaultWritesVersion7) {
+  // solver.warm_start = 1 (the default) is written as version 7, the bytes of
+  // the cemcd before it: a sample remade now keeps the hash that the
+  // `sample.from` cases and their checkpoints recorded.
+  WorldDef def = small_sample();
+  World full(def);
+  const std::string v7 = cli::encode_checkpoint(1, full.state(), RunBook{});
+  EXPECT_EQ(static_cast<unsigned char>(v7[8]), cli::kVersionWithoutWarmStart);
+  EXPECT_EQ(cli::decode_checkpoint(v7).world.solver.warm_start, 1.0);
+  def.solver.warm_start = 0.9;
+  World partial(def);
+  const std::string v8 = cli::encode_checkpoint(1, partial.state(), RunBook{});
+  EXPECT_EQ(static_cast<unsigned char>(v8[8]), cli::kCheckpointVersion);
+  EXPECT_EQ(v8.size(), v7.size() + sizeof(double));
+  const Checkpoint c = cli::decode_checkpoint(v8);
+  EXPECT_EQ(c.world.solver.warm_start, 0.9);
+  EXPECT_EQ(cli::encode_checkpoint(1, c.world, c.book), v8);
+}
+
 TEST(cli_checkpoint, DamagedFilesAreRefused) {
   World w(small_sample());
   const std::string bytes = cli::encode_checkpoint(1, w.state(), RunBook{});
@@ -99,7 +118,7 @@ TEST(cli_checkpoint, DamagedFilesAreRefused) {
   magic[0] = 'X';
   EXPECT_THROW(cli::decode_checkpoint(magic), CheckpointError);
   std::string version = bytes;
-  version[8] = static_cast<char>(version[8] + 1);
+  version[8] = static_cast<char>(cli::kCheckpointVersion + 1);
   try {
     cli::decode_checkpoint(version);
     ADD_FAILURE() << "another version was accepted";

@@ -175,8 +175,20 @@ try:
 except Exception as e:
     check('maxHeightRatio' in str(e), f'beginStage refuses maxHeightRatio = 0 ({e})')
 
+# solver.warm_start as the attribute warmStart: a value outside [0, 1] is
+# refused by the core's check, naming the setting; 0.9 is taken.
+cd.warmStart = 1.5
+try:
+    O.step()
+    check(False, 'warmStart = 1.5 is refused')
+except Exception as e:
+    check('warm_start' in str(e), f'warmStart = 1.5 is refused ({e})')
+cd.warmStart = 0.9
+O.step()
+check(cd.warmStart == 0.9, 'warmStart = 0.9 is taken and the engine steps')
+
 if failures:
     print(f'FAIL: plugin_checks: {len(failures)} failed: ' + '; '.join(failures))
     sys.exit(1)
-print('PASS: plugin_checks: classes, forces, interactions, stress, save/load, stages, height bound')
+print('PASS: plugin_checks: classes, forces, interactions, stress, save/load, stages, height bound, warmStart')
 sys.exit(0)

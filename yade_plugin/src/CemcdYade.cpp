@@ -269,6 +269,7 @@ void CemcdEngine::build()
 	def.solver.check_every    = checkEvery;
 	def.solver.relax          = relax;
 	def.solver.extrapolate    = extrapolate;
+	def.solver.warm_start     = warmStart;
 	def.solver.threads        = threads;
 	def.solver.verlet_margin  = verletMargin;
 
@@ -364,10 +365,17 @@ void CemcdEngine::applyControls()
 	st.check_every           = checkEvery;
 	st.relax                 = relax;
 	st.extrapolate           = extrapolate;
+	st.warm_start            = warmStart;
 	st.threads               = threads;
 	st.verlet_margin         = verletMargin;
 	if (!(st.dt > 0)) fail("O.dt must be > 0");
-	if (std::memcmp(&st, &s.solver, sizeof st) != 0) w.set_solver(st);
+	if (std::memcmp(&st, &s.solver, sizeof st) != 0) {
+		try {
+			w.set_solver(st);  // checks the settings (the core's solver.* names: warmStart is solver.warm_start)
+		} catch (const cemcd::InputError& e) {
+			fail(e.what());
+		}
+	}
 
 	cemcd::BondKinetics k = s.kinetics;
 	k.delta_c             = m.mat->delta_c;

@@ -152,6 +152,7 @@ public:
 		((int,checkEvery,cemcd::SolverSettings{}.check_every,,"NLGS sweeps between two convergence checks"))
 		((Real,relax,cemcd::SolverSettings{}.relax,,"NLGS over-relaxation factor in (0, 2)"))
 		((Real,extrapolate,cemcd::SolverSettings{}.extrapolate,,"largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (the studies use 200)"))
+		((Real,warmStart,cemcd::SolverSettings{}.warm_start,,"fraction of the last step's impulses the NLGS starts from, in [0, 1] (solver.warm_start); 1: full warm start"))
 		((int,threads,cemcd::SolverSettings{}.threads,,"NLGS parts (solver.threads): n >= 2 sweeps n slabs, then the contacts between them (another Gauss-Seidel order; the plugin is built without OpenMP, so the parts run one after the other, with the standalone program's bits)"))
 		((Real,verletMargin,cemcd::SolverSettings{}.verlet_margin,,"neighbour-list margin / smallest diameter"))
 		((Real,stressScale,cemcd::ProtocolLaws{}.stress_scale,,"scale of sigma*, p*, q*, Pa (the paper's h*sigma_a = 3 kPa, also for the cohesionless reference)"))

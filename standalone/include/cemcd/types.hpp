@@ -81,6 +81,14 @@ struct SolverSettings {
   // Following a steady drift of the NLGS (see src/extrapolate.hpp): the
   // largest move along it, in sweeps of the drift; 0: plain NLGS. Sweeps.
   double extrapolate = 0.0;
+  // Fraction of the last step's impulses the NLGS starts from (warm start).
+  // Why < 1: the contact forces of a hyperstatic rigid packing are not
+  // unique; a full warm start carries any self-stress (a part of the forces
+  // the load does not need) from step to step, and in a shear of fixed
+  // x-period it was measured to grow (README, "a partial warm start"). A fraction w
+  // lets it decay as w^steps while the solve restores the forces the step
+  // needs. 1: the full warm start (Box2D's, the default). Dimensionless, in [0, 1].
+  double warm_start = 1.0;
   // Threads of the NLGS sweep and check. 1: the whole contact list in one
   // Gauss-Seidel order. n >= 2: the contacts split into n slabs that share no
   // body, swept side by side, then the contacts between slabs (see
