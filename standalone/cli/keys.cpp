@@ -218,7 +218,10 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false, non_negative(), {},
        {}, "fraction of the last step's impulses the NLGS starts from, in [0, 1]; 1: full warm start (README: a "
        "partial warm start)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.warm_start = number(v); }});
+       [](CaseDef& c, std::size_t, const KeyValue& v) {
+         if (number(v) > 1.0) throw ValueRejected("a fraction of the last step's impulses in [0, 1]");
+         c.world.solver.warm_start = number(v);
+       }});
   add({"solver", "threads", T::Integer, "threads", show(solver.threads), false, at_least(1), {}, {},
        "NLGS threads; n >= 2 sweeps n slabs of the sample side by side (another Gauss-Seidel order: results"
        " depend on n, not on the machine; README: Solver settings)",

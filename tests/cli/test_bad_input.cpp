@@ -218,6 +218,9 @@ TEST(cli_bad_input, SetNotAValue) {
 }
 
 TEST(cli_bad_input, SetOutOfRange) { expect_rejected(valid_case(), R"(solver\.dt)", {"--set", "solver.dt=-1"}); }
+TEST(cli_bad_input, WarmStartAboveOne) {
+  expect_rejected(valid_case(), R"(solver\.warm_start.*\[0, 1\].*1\.5)", {"--set", "solver.warm_start=1.5"});
+}
 
 TEST(cli_bad_input, SetNegativeRadius) {
   expect_rejected(valid_case(), R"(disk\[1\]\.r)", {"--set", "disk.1.r=-0.001"});
