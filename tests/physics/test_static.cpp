@@ -14,15 +14,25 @@ TEST(Static, StackUnderGravityCarriesTheWeightAbove) {
   // Plain NLGS, with its drift followed (solver.extrapolate), and split in
   // two parts (solver.threads = 2: disks 0 and 1 in part 0 with the bottom
   // wall, disk 2 in part 1, contact 1-2 a separator): the moves and the
-  // order only change the path to the fixed point.
-  for (const auto &[follow, threads] :
-       {std::pair{0.0, 1}, std::pair{200.0, 1}, std::pair{0.0, 2},
-        std::pair{200.0, 2}}) {
+  // order only change the path to the fixed point. So does a partial warm
+  // start (solver.warm_start < 1: test_warm_start.cpp): the forces the load
+  // needs are the same whatever the NLGS starts from.
+  struct Setting {
+    double follow;
+    int threads;
+    double warm_start;
+  };
+  for (const auto &[follow, threads, warm_start] :
+       {Setting{0.0, 1, 1.0}, Setting{200.0, 1, 1.0}, Setting{0.0, 2, 1.0},
+        Setting{200.0, 2, 1.0}, Setting{0.0, 1, 0.9}, Setting{0.0, 1, 0.5},
+        Setting{0.0, 1, 0.0}}) {
     SCOPED_TRACE("solver.extrapolate = " + std::to_string(follow) +
-                 ", threads = " + std::to_string(threads));
+                 ", threads = " + std::to_string(threads) +
+                 ", warm_start = " + std::to_string(warm_start));
     WorldDef def = base_def();
     def.solver.extrapolate = follow;
     def.solver.threads = threads;
+    def.solver.warm_start = warm_start;
     def.gravity = {0.0, -9.81};
     def.bottom_wall = 0.0;
     const double r[3] = {0.006, 0.004, 0.005};

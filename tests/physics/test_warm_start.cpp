@@ -1,7 +1,8 @@
 // solver.warm_start: the fraction of the last step's impulses the NLGS
 // starts from. A self-stress (forces the load does not need, allowed by a
 // hyperstatic rigid system) is carried unchanged by the full warm start and
-// decays as w^steps with w < 1; forces the load needs are the same.
+// decays as w^steps with w < 1; forces the load needs are the same
+// (test_static.cpp: the stack, with w = 0.9, 0.5, 0).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -105,37 +106,6 @@ TEST(WarmStart, PartialWarmStartLetsTheSelfStressDecayGeometrically) {
     EXPECT_NEAR(w.world.disks()[0].vx, 0.0, 1e-12) << "the disk stays at rest";
   }
 }
-TEST(WarmStart, PartialWarmStartGivesTheSameDeterminateForces) {
-  // The stack of test_static.cpp: each contact carries the weight above it,
-  // whatever the NLGS starts from.
-  for (const double fraction : {0.9, 0.5, 0.0}) {
-    SCOPED_TRACE("solver.warm_start = " + std::to_string(fraction));
-    WorldDef def = base_def();
-    def.solver.warm_start = fraction;
-    def.gravity = {0.0, -9.81};
-    def.bottom_wall = 0.0;
-    const double r[3] = {0.006, 0.004, 0.005};
-    double y = 0.0;
-    for (double ri : r) {
-      def.disks.push_back(disk(0.1, y + ri, ri));
-      y += 2.0 * ri;
-    }
-    World world(def);
-    for (int k = 0; k < 20; ++k) world.step();
-    const double g = 9.81, rho = def.density;
-    const double m1 = disk_mass(rho, r[1]), m2 = disk_mass(rho, r[2]), m0 = disk_mass(rho, r[0]);
-    const auto cs = world.contacts();
-    const ContactView* wall = find_contact(cs, 0, kBottomWall);
-    const ContactView* c01 = find_contact(cs, 0, 1);
-    const ContactView* c12 = find_contact(cs, 1, 2);
-    ASSERT_TRUE(wall && c01 && c12);
-    EXPECT_NEAR(wall->fn, (m0 + m1 + m2) * g, 1e-9 * (m0 + m1 + m2) * g);
-    EXPECT_NEAR(c01->fn, (m1 + m2) * g, 1e-9 * (m1 + m2) * g);
-    EXPECT_NEAR(c12->fn, m2 * g, 1e-9 * m2 * g);
-    EXPECT_NEAR(world.disks()[2].y, 2 * r[0] + 2 * r[1] + r[2], 1e-12);
-  }
-}
-
 TEST(WarmStart, RejectsAFractionOutsideZeroToOne) {
   for (const double bad : {-0.1, 1.5, std::nan("")}) {
     WorldDef def = base_def();
