@@ -512,6 +512,16 @@ def _solver_of(st, study: str) -> str:
     return "n/a"
 
 
+def _coh_steady_solver(st) -> str:
+    """solver.warm_start of the cohesionless steady shears, as run (absent: the default 1)."""
+    import tomllib
+    for n in st.names("steady"):
+        path = st.out / "cases" / f"{n}.toml"
+        if path.exists() and "_coh_" in n:
+            return f"warm_start {tomllib.loads(path.read_text()).get('solver', {}).get('warm_start', 1.0):g}"
+    return "n/a"
+
+
 def section_convergence(st, R, L):
     _convergence_section(st, L, "conv", "convergence", "Convergence study: the steady shears' dt (not in the paper)",
                          "the steady shears")
@@ -647,6 +657,9 @@ def write_report(out) -> Path:
          f"study of the steady shears {_rupture_of(st, 'conv')}; K0, yield and Fig. 19 tests "
          f"{_rupture_of(st, 'yield')} (plastic: only the motion in steps at a threshold counts towards Omega; "
          "README, \"The studies\").",
+         f"- the cohesionless steady shears' [solver]: {_coh_steady_solver(st)} (the NLGS starts each step from that "
+         "fraction of the last step's impulses; at 1 their statically indeterminate horizontal stress grows with "
+         "the strain: README, \"a partial warm start\").",
          "- the tests start from the sample densified at sigma* = 0.01 (`[sample] from`), as in the paper."]
     missing = [n for n in st.runs if not st.done(n)]
     if missing:

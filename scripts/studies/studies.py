@@ -27,6 +27,16 @@ CONSTRUCTION_SOLVER = {"tol": 1e-3, "tol_max": 1e-1, "max_iter": 300}
 # 1,024-disk shear at sigma* = 0.02, 342 sweeps per step against 1,373 and 5 steps at the sweep cap against
 # 142, the velocities of a step as close to a 100,000-sweep solution as the plain NLGS's.
 TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000, "extrapolate": 200.0}
+# The cohesionless steady shears start each step's NLGS from 0.9 of the last step's impulses (solver.warm_start;
+# the other runs keep the full warm start, 1). The rigid disks' horizontal stress is statically indeterminate, and
+# a full warm start carries whatever self-stress a step leaves into the next: in the cohesionless shears it grew
+# with strain (paper scale, sigma* 0.1: sxx/syy 1.08 at gamma 0.04-0.09, 2.60 at 2.05-2.31, q*/p* 0.27 -> 0.45;
+# the state at gamma 1.807 re-solved from zero impulses: sxx 297 Pa instead of 693, q*/p* 0.273 instead of
+# 0.387). At 1,024 disks (gamma 0.25-0.5) 0.9 gives sxx/syy 1.05 and q*/p* 0.278 against 1.92 and 0.396, the
+# volume measures unchanged (e 0.239 / 0.237); q*/p* 0.278 is also the soft-DEM (YADE) value's range (0.26,
+# above). The cemented shears build little (paper scale, sigma* 0.15: sxx/syy 1.02 -> 1.15 by gamma 2; 1,024
+# disks at 0.3: 0.96 at w 0.9 against 0.99), so they keep 1 (README, "a partial warm start").
+COH_STEADY_SOLVER = {**TEST_SOLVER, "warm_start": 0.9}
 
 # The cohesionless reference material: no cement (h = sigma_a = 0), no rolling
 # friction, in all three law tables; stress_scale stays at its default 3 kPa.
@@ -291,7 +301,8 @@ def build_runs(scale: str) -> list[Run]:
         for s in sigmas:
             name = f"steady_{mat}_s{fmt_sigma(s)}"
             stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
-            case = _from_case(ref[mat], mat, stages, TEST_SOLVER, P.get("steady_checkpoint_every", 20000),
+            solver = COH_STEADY_SOLVER if mat == "coh" else TEST_SOLVER
+            case = _from_case(ref[mat], mat, stages, solver, P.get("steady_checkpoint_every", 20000),
                               contact=STEADY_CONTACT if mat == "cem" else None)
             runs.append(Run(name, "steady", case, [ref[mat]],
                             {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))

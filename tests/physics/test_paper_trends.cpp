@@ -77,7 +77,7 @@ struct ShearTest {
 
 // Confinement then shear of a copy of the built sample.
 ShearTest shear(const Built& b, const ProtocolLaws& laws, double sigma_star, double gamma_max,
-                BondRupture rupture = BondRupture::Displacement) {
+                BondRupture rupture = BondRupture::Displacement, double warm_start = 1.0) {
   // The tests' tolerance of the studies (scripts/studies/studies.py): at 1e-4 the NLGS leaves a
   // spurious creep that breaks bonds and adds shear strength (convergence study).
   WorldState s(b.state);
@@ -85,6 +85,7 @@ ShearTest shear(const Built& b, const ProtocolLaws& laws, double sigma_star, dou
   s.solver.tol = 1e-5;
   s.solver.tol_max = 1e-3;
   s.solver.max_iter = 3000;
+  s.solver.warm_start = warm_start;
   World w{std::move(s)};
   ProtocolState ps = b.protocol;
   StageSpec conf;
@@ -217,11 +218,17 @@ TEST_F(PaperTrends, DilationAtLowStressContractionAtHighStress) {
 }
 
 TEST_F(PaperTrends, CohesionlessSteadyStateFrictionIsPlausible) {
-  // The reference material's steady-state q*/p* (sin of the friction angle):
-  // disks with mu_s = 0.3 in 2D give about 0.3-0.45 in the literature.
-  const ShearTest t = shear(*reference_, cohesionless_laws(), 0.1, 0.6);
+  // The reference material's steady-state q*/p* (sin of the friction angle),
+  // with the studies' warm start for it (0.9, scripts/studies/studies.py:
+  // at 1 its indeterminate horizontal stress grows with the strain). This
+  // model's other measures of it: 0.28 at 1,024 disks (gamma 0.25-0.5),
+  // 0.26 for the YADE soft-DEM cross-check. Rigid disks with sliding
+  // friction only are weak, sin phi ~0.25-0.3 in contact-dynamics studies
+  // (recalled, not checked here); the bounds are wide for 256 disks.
+  const ShearTest t = shear(*reference_, cohesionless_laws(), 0.1, 0.6, BondRupture::Displacement, 0.9);
   const SteadyState ss = steady_state(t.history, 0.3);
   ASSERT_TRUE(ss.found);
-  EXPECT_GT(ss.ratio, 0.2) << "q*/p* = " << ss.ratio;
-  EXPECT_LT(ss.ratio, 0.6) << "q*/p* = " << ss.ratio;
+  std::printf("cohesionless steady q*/p* = %.3f\n", ss.ratio);
+  EXPECT_GT(ss.ratio, 0.18) << "q*/p* = " << ss.ratio;
+  EXPECT_LT(ss.ratio, 0.4) << "q*/p* = " << ss.ratio;
 }
