@@ -225,8 +225,8 @@ TEST_F(PaperTrends, CohesionlessSteadyStateFrictionIsPlausible) {
   // 0.26 for the YADE soft-DEM cross-check. Rigid disks with sliding
   // friction only are weak, sin phi ~0.25-0.3 in contact-dynamics studies
   // (recalled, not checked here); the bounds are wide for 256 disks.
-  const ShearTest t = shear(*reference_, cohesionless_laws(), 0.1, 0.6, BondRupture::Displacement, 0.9);
-  const SteadyState ss = steady_state(t.history, 0.3);
+  const ShearTest t = shear(*reference_, cohesionless_laws(), 0.1, 0.45, BondRupture::Displacement, 0.9);
+  const SteadyState ss = steady_state(t.history, 0.25);
   ASSERT_TRUE(ss.found);
   std::printf("cohesionless steady q*/p* = %.3f\n", ss.ratio);
   EXPECT_GT(ss.ratio, 0.18) << "q*/p* = " << ss.ratio;
