@@ -491,35 +491,33 @@ def section_fig19(st, R, L):
                  ", ".join(f"q* = {f(b)} at e = {f(c)}" for _, b, c in q) + ".")
 
 
-def _rupture_of(st, study: str) -> str:
-    """contact.rupture of the first cemented case of a study, as run (absent: the default, displacement)."""
+def _first_case(st, study: str, coh: bool | None = None) -> dict | None:
+    """The first case of a study, as run (OUT/cases/NAME.toml, parsed); coh: only cohesionless (True) or only
+    cemented (False) runs; None: any."""
     import tomllib
     for n in st.names(study):
         path = st.out / "cases" / f"{n}.toml"
-        if path.exists() and "_coh_" not in n:
-            return tomllib.loads(path.read_text()).get("contact", {}).get("rupture", "displacement")
-    return "n/a"
+        if path.exists() and (coh is None or ("_coh_" in n) == coh):
+            return tomllib.loads(path.read_text())
+    return None
+
+
+def _rupture_of(st, study: str) -> str:
+    """contact.rupture of the first cemented case of a study, as run (absent: the default, displacement)."""
+    case = _first_case(st, study, coh=False)
+    return case.get("contact", {}).get("rupture", "displacement") if case else "n/a"
 
 
 def _solver_of(st, study: str) -> str:
-    """The [solver] table of the first case of a study, as run (OUT/cases/NAME.toml)."""
-    import tomllib
-    for n in st.names(study):
-        path = st.out / "cases" / f"{n}.toml"
-        if path.exists():
-            sv = tomllib.loads(path.read_text()).get("solver", {})
-            return ", ".join(f"{k} {v:g}" for k, v in sv.items())
-    return "n/a"
+    """The [solver] table of the first case of a study, as run."""
+    case = _first_case(st, study)
+    return ", ".join(f"{k} {v:g}" for k, v in case.get("solver", {}).items()) if case else "n/a"
 
 
 def _coh_steady_solver(st) -> str:
     """solver.warm_start of the cohesionless steady shears, as run (absent: the default 1)."""
-    import tomllib
-    for n in st.names("steady"):
-        path = st.out / "cases" / f"{n}.toml"
-        if path.exists() and "_coh_" in n:
-            return f"warm_start {tomllib.loads(path.read_text()).get('solver', {}).get('warm_start', 1.0):g}"
-    return "n/a"
+    case = _first_case(st, "steady", coh=True)
+    return f"warm_start {case.get('solver', {}).get('warm_start', 1.0):g}" if case else "n/a"
 
 
 def section_convergence(st, R, L):
