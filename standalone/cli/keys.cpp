@@ -205,24 +205,21 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
          c.world.solver.check_every = small_integer(v);
        }});
   add({"solver", "creep_correction", T::Number, "dimensionless", show(solver.creep_correction), false,
-       non_negative(), {}, {},
-       "fraction of a sticking bond's creep (gap, slip, rotation drift) steered back per step, in [0, 1]"
+       fraction(), {}, {},
+       "fraction of a sticking bond's creep (gap, slip, rotation drift) steered back per step"
        " (construction stages use 0)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.creep_correction = number(v); }});
-  add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, positive(), {}, {},
-       "NLGS over-relaxation factor, in (0, 2); 1: plain Gauss-Seidel",
+  add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, open_between(0, 2), {}, {},
+       "NLGS over-relaxation factor; 1: plain Gauss-Seidel",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.relax = number(v); }});
   add({"solver", "extrapolate", T::Number, "sweeps", show(solver.extrapolate), false, non_negative(), {}, {},
        "largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (README: Solver settings)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.extrapolate = number(v); }});
-  add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false, non_negative(), {},
-       {}, "fraction of the last step's impulses the NLGS starts from, in [0, 1]; 1: full warm start (README: a "
+  add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false, fraction(), {},
+       {}, "fraction of the last step's impulses the NLGS starts from; 1: full warm start (README: a "
        "partial warm start)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) {
-         if (number(v) > 1.0) throw ValueRejected("a fraction of the last step's impulses in [0, 1]");
-         c.world.solver.warm_start = number(v);
-       }});
-  add({"solver", "threads", T::Integer, "threads", show(solver.threads), false, at_least(1), {}, {},
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.warm_start = number(v); }});
+  add({"solver", "threads", T::Integer, "threads", show(solver.threads), false, between(1, kMaxSolverThreads), {}, {},
        "NLGS threads; n >= 2 sweeps n slabs of the sample side by side (another Gauss-Seidel order: results"
        " depend on n, not on the machine; README: Solver settings)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.threads = small_integer(v); }});
@@ -389,8 +386,10 @@ std::string short_type_name(const KeySpec& k) {
 }  // namespace
 
 std::string Range::text() const {
-  if (!min) return "";
-  return fmt::format("{} {}", exclusive ? ">" : ">=", *min);
+  if (min && max) return fmt::format("in {}{}, {}{}", exclusive ? "(" : "[", *min, *max, max_exclusive ? ")" : "]");
+  if (min) return fmt::format("{} {}", exclusive ? ">" : ">=", *min);
+  if (max) return fmt::format("{} {}", max_exclusive ? "<" : "<=", *max);
+  return "";
 }
 
 std::string type_name(ValueType type) {

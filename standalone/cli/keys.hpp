@@ -42,17 +42,27 @@ enum class ValueType {
 // A value after type checking (Number: double; Integer: int64; Vector2: Vec2).
 using KeyValue = std::variant<double, std::int64_t, bool, std::string, Vec2>;
 
-// Lower bound of a Number or Integer key.
+// Bounds of a Number or Integer key, checked by the parser so that the error
+// names the key and where its value came from (file or --set). They repeat
+// the core's own checks (world.cpp check_solver ...), which stay as the guard
+// of a CaseDef made in code.
 struct Range {
-  std::optional<double> min;  // none: any value
-  bool exclusive = false;     // true: value > min; false: value >= min
-  bool contains(double v) const { return !min || (exclusive ? v > *min : v >= *min); }
-  std::string text() const;   // "> 0", ">= 1", "" for any
+  std::optional<double> min;   // none: no lower bound
+  bool exclusive = false;      // true: value > min; false: value >= min
+  std::optional<double> max;   // none: no upper bound
+  bool max_exclusive = false;  // true: value < max; false: value <= max
+  bool contains(double v) const {
+    return (!min || (exclusive ? v > *min : v >= *min)) && (!max || (max_exclusive ? v < *max : v <= *max));
+  }
+  std::string text() const;  // "> 0", ">= 1", "in [0, 1]", "in (0, 2)", "" for any
 };
 inline Range any_value() { return {}; }
-inline Range positive() { return {0.0, true}; }
-inline Range non_negative() { return {0.0, false}; }
-inline Range at_least(double v) { return {v, false}; }
+inline Range positive() { return {0.0, true, std::nullopt, false}; }
+inline Range non_negative() { return {0.0, false, std::nullopt, false}; }
+inline Range at_least(double v) { return {v, false, std::nullopt, false}; }
+inline Range fraction() { return {0.0, false, 1.0, false}; }                         // [0, 1]
+inline Range between(double lo, double hi) { return {lo, false, hi, false}; }       // [lo, hi]
+inline Range open_between(double lo, double hi) { return {lo, true, hi, true}; }    // (lo, hi)
 
 // Thrown by a KeySetter for a value its type and Range let through but the
 // key still rejects; what() says what was expected ("an integer <= 2147483647").

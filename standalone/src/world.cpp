@@ -50,8 +50,9 @@ void check_solver(const SolverSettings& s) {
           "got " + num(s.extrapolate) + ", expected the largest move along an NLGS drift in sweeps, >= 0 (0: off)");
   require(std::isfinite(s.warm_start) && s.warm_start >= 0.0 && s.warm_start <= 1.0, "solver.warm_start",
           "got " + num(s.warm_start) + ", expected a fraction of the last step's impulses in [0, 1]");
-  require(s.threads >= 1 && s.threads <= 64, "solver.threads",
-          "got " + std::to_string(s.threads) + ", expected a number of NLGS threads in [1, 64]");
+  require(s.threads >= 1 && s.threads <= kMaxSolverThreads, "solver.threads",
+          "got " + std::to_string(s.threads) + ", expected a number of NLGS threads in [1, " +
+              std::to_string(kMaxSolverThreads) + "]");
   require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
           "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
 }

@@ -219,7 +219,14 @@ TEST(cli_bad_input, SetNotAValue) {
 
 TEST(cli_bad_input, SetOutOfRange) { expect_rejected(valid_case(), R"(solver\.dt)", {"--set", "solver.dt=-1"}); }
 TEST(cli_bad_input, WarmStartAboveOne) {
-  expect_rejected(valid_case(), R"(solver\.warm_start.*\[0, 1\].*1\.5)", {"--set", "solver.warm_start=1.5"});
+  expect_rejected(valid_case(), R"(solver\.warm_start: .*\[0, 1\].*got .*1\.5.*--set solver\.warm_start=1\.5)", {"--set", "solver.warm_start=1.5"});
+}
+TEST(cli_bad_input, CreepCorrectionAboveOne) {
+  expect_rejected(valid_case(), R"(solver\.creep_correction: .*\[0, 1\].*got .*1\.2.*--set solver\.creep_correction=1\.2)",
+                  {"--set", "solver.creep_correction=1.2"});
+}
+TEST(cli_bad_input, RelaxOfTwo) {
+  expect_rejected(valid_case(), R"(solver\.relax: .*\(0, 2\).*got .*2.*--set solver\.relax=2)", {"--set", "solver.relax=2"});
 }
 
 TEST(cli_bad_input, SetNegativeRadius) {

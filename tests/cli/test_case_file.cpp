@@ -118,6 +118,38 @@ TEST(cli_case_file, MessagesSayWhatWasGivenAndExpected) {
   EXPECT_NE(kind.find("stage[1].sigma_star"), std::string::npos) << kind;
 }
 
+// Keys bounded on both sides: both ends are checked by the parser (the core's
+// own check would not name the file line) and the message gives the interval.
+TEST(cli_case_file, UpperBoundsAreCheckedAndNamed) {
+  struct Case { std::string key, bad, interval, good; };
+  for (const Case& k : {Case{"warm_start", "1.0001", "in [0, 1]", "1"},
+                        Case{"creep_correction", "1.5", "in [0, 1]", "1"},
+                        Case{"relax", "2", "in (0, 2)", "1.99"},
+                        Case{"threads", "65", "in [1, 64]", "64"}}) {
+    const std::string e = error_of("[solver]\n" + k.key + " = " + k.bad + "\n" + kMinimal);
+    EXPECT_NE(e.find("solver." + k.key), std::string::npos) << e;
+    EXPECT_NE(e.find(k.interval), std::string::npos) << e;
+    EXPECT_NE(e.find(" " + k.bad + " (at case.toml:2)"), std::string::npos) << e;  // "got the number 1.5 (at ..."
+    EXPECT_EQ(error_of("[solver]\n" + k.key + " = " + k.good + "\n" + kMinimal), "(no error)") << k.key;
+  }
+  EXPECT_NE(error_of("[solver]\nrelax = 0\n" + kMinimal).find("in (0, 2)"), std::string::npos);
+  EXPECT_NE(error_of("[solver]\nwarm_start = -0.1\n" + kMinimal).find("in [0, 1]"), std::string::npos);
+}
+
+TEST(cli_case_file, RangeText) {
+  EXPECT_EQ(cli::any_value().text(), "");
+  EXPECT_EQ(cli::positive().text(), "> 0");
+  EXPECT_EQ(cli::at_least(1).text(), ">= 1");
+  EXPECT_EQ(cli::fraction().text(), "in [0, 1]");
+  EXPECT_EQ(cli::open_between(0, 2).text(), "in (0, 2)");
+  EXPECT_EQ((cli::Range{std::nullopt, false, 3.0, true}).text(), "< 3");
+  EXPECT_TRUE(cli::fraction().contains(0.0));
+  EXPECT_TRUE(cli::fraction().contains(1.0));
+  EXPECT_FALSE(cli::fraction().contains(1.0 + 1e-12));
+  EXPECT_FALSE(cli::open_between(0, 2).contains(2.0));
+  EXPECT_FALSE(cli::open_between(0, 2).contains(0.0));
+}
+
 TEST(cli_case_file, ProtocolDefaultsAreTheCoreDefaults) {
   const cli::CaseDef c = parse_case("[sample]\n[[stage]]\nkind = \"aggregate\"\n[[stage]]\nkind = \"shear\"\n"
                                     "sigma_star = 0.02\n",

@@ -93,9 +93,10 @@ struct SolverSettings {
   // Gauss-Seidel order. n >= 2: the contacts split into n slabs that share no
   // body, swept side by side, then the contacts between slabs (see
   // src/parts.hpp): another order, so other bits, but the same bits for the
-  // same n on any machine or number of cores.
+  // same n on any machine or number of cores. In [1, kMaxSolverThreads].
   int threads = 1;
 };
+inline constexpr int kMaxSolverThreads = 64;  // bound of SolverSettings::threads
 
 // One disk as given by a case file. Ids are the order of definition.
 struct DiskDef {
