@@ -386,8 +386,8 @@ std::string short_type_name(const KeySpec& k) {
 }  // namespace
 
 std::string Range::text() const {
-  if (min && max) return fmt::format("in {}{}, {}{}", exclusive ? "(" : "[", *min, *max, max_exclusive ? ")" : "]");
-  if (min) return fmt::format("{} {}", exclusive ? ">" : ">=", *min);
+  if (min && max) return fmt::format("in {}{}, {}{}", min_exclusive ? "(" : "[", *min, *max, max_exclusive ? ")" : "]");
+  if (min) return fmt::format("{} {}", min_exclusive ? ">" : ">=", *min);
   if (max) return fmt::format("{} {}", max_exclusive ? "<" : "<=", *max);
   return "";
 }

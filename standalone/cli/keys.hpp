@@ -48,11 +48,11 @@ using KeyValue = std::variant<double, std::int64_t, bool, std::string, Vec2>;
 // of a CaseDef made in code.
 struct Range {
   std::optional<double> min;   // none: no lower bound
-  bool exclusive = false;      // true: value > min; false: value >= min
+  bool min_exclusive = false;  // true: value > min; false: value >= min
   std::optional<double> max;   // none: no upper bound
   bool max_exclusive = false;  // true: value < max; false: value <= max
   bool contains(double v) const {
-    return (!min || (exclusive ? v > *min : v >= *min)) && (!max || (max_exclusive ? v < *max : v <= *max));
+    return (!min || (min_exclusive ? v > *min : v >= *min)) && (!max || (max_exclusive ? v < *max : v <= *max));
   }
   std::string text() const;  // "> 0", ">= 1", "in [0, 1]", "in (0, 2)", "" for any
 };
