@@ -69,9 +69,9 @@ int run_bench(const BenchOptions& o) {
     std::fprintf(stderr, "cemcd: error: --disks: got %ld, expected at least 16\n", o.disks);
     return 2;
   }
-  if (o.threads < 1 || o.threads > kMaxSolverThreads) {
-    std::fprintf(stderr, "cemcd: error: --threads: got %d, expected a number of NLGS threads in [1, %d]\n", o.threads,
-                 kMaxSolverThreads);
+  if (!solver_bounds::threads.contains(o.threads)) {
+    std::fprintf(stderr, "cemcd: error: --threads: got %d, expected a number of NLGS threads %s\n", o.threads,
+                 solver_bounds::threads.text().c_str());
     return 2;
   }
   if (o.steps < 1 || o.sweeps < 0) {

@@ -188,43 +188,43 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        }});
 
   // [solver]
-  add({"solver", "dt", T::Number, "s", show(solver.dt), false, positive(), {}, {}, "time step",
+  add({"solver", "dt", T::Number, "s", show(solver.dt), false, solver_bounds::dt, {}, {}, "time step",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.dt = number(v); }});
-  add({"solver", "tol", T::Number, "dimensionless", show(solver.tol), false, positive(), {}, {},
+  add({"solver", "tol", T::Number, "dimensionless", show(solver.tol), false, solver_bounds::tol, {}, {},
        "NLGS convergence: quadratic mean of impulse changes / mean impulse",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.tol = number(v); }});
-  add({"solver", "tol_max", T::Number, "dimensionless", show(solver.tol_max), false, positive(), {}, {},
+  add({"solver", "tol_max", T::Number, "dimensionless", show(solver.tol_max), false, solver_bounds::tol_max, {}, {},
        "NLGS convergence: largest impulse change / mean impulse",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.tol_max = number(v); }});
-  add({"solver", "max_iter", T::Integer, "sweeps", show(solver.max_iter), false, at_least(1), {}, {},
+  add({"solver", "max_iter", T::Integer, "sweeps", show(solver.max_iter), false, solver_bounds::max_iter, {}, {},
        "NLGS sweeps per step at most (reaching it is reported)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.max_iter = small_integer(v); }});
-  add({"solver", "check_every", T::Integer, "sweeps", show(solver.check_every), false, at_least(1), {},
+  add({"solver", "check_every", T::Integer, "sweeps", show(solver.check_every), false, solver_bounds::check_every, {},
        {}, "NLGS sweeps between two convergence checks",
        [](CaseDef& c, std::size_t, const KeyValue& v) {
          c.world.solver.check_every = small_integer(v);
        }});
   add({"solver", "creep_correction", T::Number, "dimensionless", show(solver.creep_correction), false,
-       fraction(), {}, {},
+       solver_bounds::creep_correction, {}, {},
        "fraction of a sticking bond's creep (gap, slip, rotation drift) steered back per step"
        " (construction stages use 0)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.creep_correction = number(v); }});
-  add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, open_between(0, 2), {}, {},
+  add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, solver_bounds::relax, {}, {},
        "NLGS over-relaxation factor; 1: plain Gauss-Seidel",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.relax = number(v); }});
-  add({"solver", "extrapolate", T::Number, "sweeps", show(solver.extrapolate), false, non_negative(), {}, {},
+  add({"solver", "extrapolate", T::Number, "sweeps", show(solver.extrapolate), false, solver_bounds::extrapolate, {}, {},
        "largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (README: Solver settings)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.extrapolate = number(v); }});
-  add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false, fraction(), {},
+  add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false, solver_bounds::warm_start, {},
        {}, "fraction of the last step's impulses the NLGS starts from; 1: full warm start (README: a "
        "partial warm start)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.warm_start = number(v); }});
-  add({"solver", "threads", T::Integer, "threads", show(solver.threads), false, between(1, kMaxSolverThreads), {}, {},
+  add({"solver", "threads", T::Integer, "threads", show(solver.threads), false, solver_bounds::threads, {}, {},
        "NLGS threads; n >= 2 sweeps n slabs of the sample side by side (another Gauss-Seidel order: results"
        " depend on n, not on the machine; README: Solver settings)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.threads = small_integer(v); }});
   add({"solver", "verlet_margin", T::Number, "dimensionless", show(solver.verlet_margin), false,
-       positive(), {}, {}, "neighbour-list margin / smallest diameter",
+       solver_bounds::verlet_margin, {}, {}, "neighbour-list margin / smallest diameter",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.verlet_margin = number(v); }});
 
   // [[disk]]
@@ -384,13 +384,6 @@ std::string short_type_name(const KeySpec& k) {
 }
 
 }  // namespace
-
-std::string Range::text() const {
-  if (min && max) return fmt::format("in {}{}, {}{}", min_exclusive ? "(" : "[", *min, *max, max_exclusive ? ")" : "]");
-  if (min) return fmt::format("{} {}", min_exclusive ? ">" : ">=", *min);
-  if (max) return fmt::format("{} {}", max_exclusive ? "<" : "<=", *max);
-  return "";
-}
 
 std::string type_name(ValueType type) {
   switch (type) {

@@ -43,26 +43,17 @@ enum class ValueType {
 using KeyValue = std::variant<double, std::int64_t, bool, std::string, Vec2>;
 
 // Bounds of a Number or Integer key, checked by the parser so that the error
-// names the key and where its value came from (file or --set). They repeat
-// the core's own checks (world.cpp check_solver ...), which stay as the guard
-// of a CaseDef made in code.
-struct Range {
-  std::optional<double> min;   // none: no lower bound
-  bool min_exclusive = false;  // true: value > min; false: value >= min
-  std::optional<double> max;   // none: no upper bound
-  bool max_exclusive = false;  // true: value < max; false: value <= max
-  bool contains(double v) const {
-    return (!min || (min_exclusive ? v > *min : v >= *min)) && (!max || (max_exclusive ? v < *max : v <= *max));
-  }
-  std::string text() const;  // "> 0", ">= 1", "in [0, 1]", "in (0, 2)", "" for any
-};
-inline Range any_value() { return {}; }
-inline Range positive() { return {0.0, true, std::nullopt, false}; }
-inline Range non_negative() { return {0.0, false, std::nullopt, false}; }
-inline Range at_least(double v) { return {v, false, std::nullopt, false}; }
-inline Range fraction() { return {0.0, false, 1.0, false}; }                         // [0, 1]
-inline Range between(double lo, double hi) { return {lo, false, hi, false}; }       // [lo, hi]
-inline Range open_between(double lo, double hi) { return {lo, true, hi, true}; }    // (lo, hi)
+// names the key and where its value came from (file or --set). The solver
+// keys take the core's own bounds (types.hpp solver_bounds), which the core
+// checks again as the guard of a CaseDef made in code.
+using Range = Interval;
+using cemcd::any_value;
+using cemcd::at_least;
+using cemcd::between;
+using cemcd::fraction;
+using cemcd::non_negative;
+using cemcd::open_between;
+using cemcd::positive;
 
 // Thrown by a KeySetter for a value its type and Range let through but the
 // key still rejects; what() says what was expected ("an integer <= 2147483647").

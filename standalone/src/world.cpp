@@ -36,25 +36,29 @@ void check_law(const ContactLaw& law, const std::string& table) {
 // The solver settings, as set at construction or later (set_solver: a
 // `sample.from` case's settings, a YADE engine's attributes).
 void check_solver(const SolverSettings& s) {
-  require(std::isfinite(s.dt) && s.dt > 0.0, "solver.dt", "got " + num(s.dt) + ", expected a time step > 0 s");
-  require(std::isfinite(s.tol) && s.tol > 0.0, "solver.tol", "got " + num(s.tol) + ", expected a tolerance > 0");
-  require(std::isfinite(s.tol_max) && s.tol_max > 0.0, "solver.tol_max",
-          "got " + num(s.tol_max) + ", expected a tolerance > 0");
-  require(s.max_iter >= 1, "solver.max_iter", "got " + std::to_string(s.max_iter) + ", expected >= 1");
-  require(s.check_every >= 1, "solver.check_every", "got " + std::to_string(s.check_every) + ", expected >= 1");
-  require(std::isfinite(s.relax) && s.relax > 0.0 && s.relax < 2.0, "solver.relax",
-          "got " + num(s.relax) + ", expected an over-relaxation factor in (0, 2)");
-  require(std::isfinite(s.creep_correction) && s.creep_correction >= 0.0 && s.creep_correction <= 1.0,
-          "solver.creep_correction", "got " + num(s.creep_correction) + ", expected a fraction in [0, 1]");
-  require(std::isfinite(s.extrapolate) && s.extrapolate >= 0.0, "solver.extrapolate",
-          "got " + num(s.extrapolate) + ", expected the largest move along an NLGS drift in sweeps, >= 0 (0: off)");
-  require(std::isfinite(s.warm_start) && s.warm_start >= 0.0 && s.warm_start <= 1.0, "solver.warm_start",
-          "got " + num(s.warm_start) + ", expected a fraction of the last step's impulses in [0, 1]");
-  require(s.threads >= 1 && s.threads <= kMaxSolverThreads, "solver.threads",
-          "got " + std::to_string(s.threads) + ", expected a number of NLGS threads in [1, " +
-              std::to_string(kMaxSolverThreads) + "]");
-  require(std::isfinite(s.verlet_margin) && s.verlet_margin > 0.0, "solver.verlet_margin",
-          "got " + num(s.verlet_margin) + ", expected a margin / smallest diameter > 0");
+  namespace sb = solver_bounds;
+  // Integers pass the same Interval test as a double (exact for |n| < 2^53).
+  const auto real = [](const std::string& key, double v, const Interval& in, const std::string& what) {
+    require(std::isfinite(v) && in.contains(v), key, "got " + num(v) + ", expected " + what);
+  };
+  const auto integer = [](const std::string& key, int v, const Interval& in, const std::string& what) {
+    require(in.contains(v), key, "got " + std::to_string(v) + ", expected " + what);
+  };
+  real("solver.dt", s.dt, sb::dt, "a time step " + sb::dt.text() + " s");
+  real("solver.tol", s.tol, sb::tol, "a tolerance " + sb::tol.text());
+  real("solver.tol_max", s.tol_max, sb::tol_max, "a tolerance " + sb::tol_max.text());
+  integer("solver.max_iter", s.max_iter, sb::max_iter, sb::max_iter.text());
+  integer("solver.check_every", s.check_every, sb::check_every, sb::check_every.text());
+  real("solver.relax", s.relax, sb::relax, "an over-relaxation factor " + sb::relax.text());
+  real("solver.creep_correction", s.creep_correction, sb::creep_correction,
+       "a fraction " + sb::creep_correction.text());
+  real("solver.extrapolate", s.extrapolate, sb::extrapolate,
+       "the largest move along an NLGS drift in sweeps, " + sb::extrapolate.text() + " (0: off)");
+  real("solver.warm_start", s.warm_start, sb::warm_start,
+       "a fraction of the last step's impulses " + sb::warm_start.text());
+  integer("solver.threads", s.threads, sb::threads, "a number of NLGS threads " + sb::threads.text());
+  real("solver.verlet_margin", s.verlet_margin, sb::verlet_margin,
+       "a margin / smallest diameter " + sb::verlet_margin.text());
 }
 
 void check_definition(const WorldDef& def) {

@@ -2,12 +2,18 @@
 // [contact] law serves both laws, overrides, messages naming value and range.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "case_file.hpp"
 #include "cemcd/protocol.hpp"
 #include "cemcd/sample.hpp"
 #include "cemcd/types.hpp"
+#include "cemcd/world.hpp"
 #include "keys.hpp"
 #include "run_case.hpp"
 
@@ -148,6 +154,73 @@ TEST(cli_case_file, RangeText) {
   EXPECT_FALSE(cli::fraction().contains(1.0 + 1e-12));
   EXPECT_FALSE(cli::open_between(0, 2).contains(2.0));
   EXPECT_FALSE(cli::open_between(0, 2).contains(0.0));
+  EXPECT_EQ(solver_bounds::threads.text(), "in [1, " + std::to_string(kMaxSolverThreads) + "]");
+  EXPECT_EQ(cli::at_least(0.25).text(), ">= 0.25");
+  EXPECT_EQ((cli::Range{std::nullopt, false, 1e-5, false}).text(), "<= 1e-05");
+  EXPECT_FALSE(cli::fraction().contains(std::nan("")));
+  EXPECT_FALSE(cli::positive().contains(std::nan("")));
+}
+
+// The parser and the core read one table of solver bounds (types.hpp
+// solver_bounds): at each end of each [solver] key's interval, as the parser
+// has it and as the core's table has it, and just beyond that end, the parser
+// accepts a value exactly when the core's own check (World::set_solver, the
+// guard of settings made in code) does.
+TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
+  WorldDef def;
+  def.disks.push_back(DiskDef{});
+  def.disks[0].r = 0.005;
+  World world(def);
+  namespace sb = solver_bounds;
+  const std::map<std::string, std::pair<double SolverSettings::*, Interval>> reals = {
+      {"dt", {&SolverSettings::dt, sb::dt}},
+      {"tol", {&SolverSettings::tol, sb::tol}},
+      {"tol_max", {&SolverSettings::tol_max, sb::tol_max}},
+      {"relax", {&SolverSettings::relax, sb::relax}},
+      {"creep_correction", {&SolverSettings::creep_correction, sb::creep_correction}},
+      {"extrapolate", {&SolverSettings::extrapolate, sb::extrapolate}},
+      {"warm_start", {&SolverSettings::warm_start, sb::warm_start}},
+      {"verlet_margin", {&SolverSettings::verlet_margin, sb::verlet_margin}}};
+  const std::map<std::string, std::pair<int SolverSettings::*, Interval>> integers = {
+      {"max_iter", {&SolverSettings::max_iter, sb::max_iter}},
+      {"check_every", {&SolverSettings::check_every, sb::check_every}},
+      {"threads", {&SolverSettings::threads, sb::threads}}};
+  const auto keys = cli::KeyRegistry::get().keys_of("solver");
+  ASSERT_EQ(keys.size(), reals.size() + integers.size()) << "a [solver] key this test does not know";
+  int probes = 0;
+  for (const cli::KeySpec* k : keys) {
+    const bool integer = k->type == cli::ValueType::Integer;
+    ASSERT_TRUE(integer ? integers.count(k->key) : reals.count(k->key)) << k->key;
+    const Interval& core = integer ? integers.at(k->key).second : reals.at(k->key).second;
+    EXPECT_TRUE(core.min || core.max) << k->key << " has no bound";
+    std::vector<double> values;
+    for (const Interval* in : {&k->range, &core})
+      for (const auto& [end, outward] : {std::pair{in->min, -1.0}, std::pair{in->max, 1.0}}) {
+        if (!end) continue;
+        values.push_back(*end);
+        values.push_back(*end + outward * (integer ? 1.0 : 1e-9 * (1.0 + std::abs(*end))));
+      }
+    for (const double v : values) {
+      char text[40];
+      std::snprintf(text, sizeof text, integer ? "%.0f" : "%.17g", v);
+      const bool parser_accepts = error_of("[solver]\n" + k->key + " = " + text + "\n" + kMinimal) == "(no error)";
+      SolverSettings st = world.state().solver;
+      if (integer)
+        st.*integers.at(k->key).first = static_cast<int>(v);
+      else
+        st.*reals.at(k->key).first = v;
+      bool core_accepts = true;
+      try {
+        world.set_solver(st);
+      } catch (const InputError&) {
+        core_accepts = false;
+      }
+      EXPECT_EQ(parser_accepts, core_accepts) << "solver." << k->key << " = " << text;
+      EXPECT_EQ(core_accepts, core.contains(v)) << "solver." << k->key << " = " << text;
+      ++probes;
+    }
+  }
+  EXPECT_GE(probes, 4 * static_cast<int>(keys.size()));  // one end at least, from each side, probed twice
 }
 
 TEST(cli_case_file, ProtocolDefaultsAreTheCoreDefaults) {

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "cemcd/interval.hpp"
+
 namespace cemcd {
 
 struct Vec2 {
@@ -97,6 +99,23 @@ struct SolverSettings {
   int threads = 1;
 };
 inline constexpr int kMaxSolverThreads = 64;  // bound of SolverSettings::threads
+
+// The admissible values of each SolverSettings field, written once: the
+// core's check (world.cpp check_solver) and the case-file parser (cli/keys.cpp,
+// whose message also names the file line or --set) both read them.
+namespace solver_bounds {
+inline constexpr Interval dt = positive();             // s
+inline constexpr Interval tol = positive();
+inline constexpr Interval tol_max = positive();
+inline constexpr Interval max_iter = at_least(1);      // sweeps
+inline constexpr Interval check_every = at_least(1);   // sweeps
+inline constexpr Interval relax = open_between(0.0, 2.0);  // 2 and above diverge; 1: plain Gauss-Seidel
+inline constexpr Interval creep_correction = fraction();
+inline constexpr Interval extrapolate = non_negative();  // sweeps; 0: off
+inline constexpr Interval warm_start = fraction();
+inline constexpr Interval threads = between(1.0, kMaxSolverThreads);
+inline constexpr Interval verlet_margin = positive();
+}  // namespace solver_bounds
 
 // One disk as given by a case file. Ids are the order of definition.
 struct DiskDef {
