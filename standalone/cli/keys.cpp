@@ -212,12 +212,13 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, solver_bounds::relax, {}, {},
        "NLGS over-relaxation factor; 1: plain Gauss-Seidel",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.relax = number(v); }});
-  add({"solver", "extrapolate", T::Number, "sweeps", show(solver.extrapolate), false, solver_bounds::extrapolate, {}, {},
+  add({"solver", "extrapolate", T::Number, "sweeps", show(solver.extrapolate), false,
+       solver_bounds::extrapolate, {}, {},
        "largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (README: Solver settings)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.extrapolate = number(v); }});
-  add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false, solver_bounds::warm_start, {},
-       {}, "fraction of the last step's impulses the NLGS starts from; 1: full warm start (README: a "
-       "partial warm start)",
+  add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false,
+       solver_bounds::warm_start, {}, {},
+       "fraction of the last step's impulses the NLGS starts from; 1: full warm start (README: a partial warm start)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.warm_start = number(v); }});
   add({"solver", "threads", T::Integer, "threads", show(solver.threads), false, solver_bounds::threads, {}, {},
        "NLGS threads; n >= 2 sweeps n slabs of the sample side by side (another Gauss-Seidel order: results"

@@ -1,6 +1,6 @@
 // The admissible values of a setting: an interval with open or closed ends,
 // and the words an error message quotes ("in [0, 1]", "> 0"). A bound is
-// written once (e.g. kSolverBounds in types.hpp) and read by both the core's
+// written once (e.g. solver_bounds in types.hpp) and read by both the core's
 // input checks (world.cpp) and the case-file parser (cli/keys), so the two
 // cannot drift apart.
 #pragma once
