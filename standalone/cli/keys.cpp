@@ -69,16 +69,16 @@ KeySetter law_setter(LawSelector select, F f) {
 void add_law_keys(std::vector<KeySpec>& keys, const std::string& table, const ContactLaw& defaults,
                   LawSelector select) {
   using T = ValueType;
-  keys.push_back({table, "h", T::Number, "dimensionless", show(defaults.h), false, non_negative(), {}, {},
+  keys.push_back({table, "h", T::Number, "dimensionless", show(defaults.h), false, law_bounds::h, {}, {},
                   "bond width / l (f_a = h l sigma_a)",
                   law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.h = number(v); })});
-  keys.push_back({table, "sigma_a", T::Number, "Pa", show(defaults.sigma_a), false, non_negative(), {}, {},
+  keys.push_back({table, "sigma_a", T::Number, "Pa", show(defaults.sigma_a), false, law_bounds::sigma_a, {}, {},
                   "tensile strength of the cement",
                   law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.sigma_a = number(v); })});
-  keys.push_back({table, "mu_s", T::Number, "dimensionless", show(defaults.mu_s), false, non_negative(), {}, {},
+  keys.push_back({table, "mu_s", T::Number, "dimensionless", show(defaults.mu_s), false, law_bounds::mu_s, {}, {},
                   "sliding friction coefficient",
                   law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.mu_s = number(v); })});
-  keys.push_back({table, "mu_r", T::Number, "dimensionless", show(defaults.mu_r), false, non_negative(), {}, {},
+  keys.push_back({table, "mu_r", T::Number, "dimensionless", show(defaults.mu_r), false, law_bounds::mu_r, {}, {},
                   "rolling friction coefficient (|M| <= mu_r l (f_n + f_a))",
                   law_setter(select, [](ContactLaw& l, const KeyValue& v) { l.mu_r = number(v); })});
 }
@@ -144,10 +144,10 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"world", "gravity", T::Vector2, "m/s^2", show(world.gravity), false, any_value(), {}, {},
        "gravity acceleration [gx, gy]",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.gravity = vector2(v); }});
-  add({"world", "density", T::Number, "kg/m^3", show(world.density), false, positive(), {}, {},
+  add({"world", "density", T::Number, "kg/m^3", show(world.density), false, world_bounds::density, {}, {},
        "disk density (mass per unit thickness m = rho pi r^2)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.density = number(v); }});
-  add({"world", "periodic_width", T::Number, "m", "none", false, positive(), {}, {},
+  add({"world", "periodic_width", T::Number, "m", "none", false, world_bounds::periodic_width, {}, {},
        "periodic in x over [0, width); omit for no periodicity",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.periodic_width = number(v); }});
   add({"world", "bottom_wall", T::Number, "m", "none", false, any_value(), {}, {},
@@ -156,7 +156,7 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   add({"world", "top_wall", T::Number, "m", "none", false, any_value(), {}, {},
        "y of a flat wall above the disks (fixed unless a stage drives it); omit for none",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.top_wall = number(v); }});
-  add({"world", "top_wall_mass", T::Number, "kg/m", "rho*width*<d>", false, positive(), {}, {},
+  add({"world", "top_wall_mass", T::Number, "kg/m", "rho*width*<d>", false, world_bounds::top_wall_mass, {}, {},
        "mass of the top wall when stress-controlled (default: one layer of disks)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.top_wall_mass = number(v); }});
   add({"world", "stress_scale", T::Number, "Pa", show(case_defaults.stress_scale_pa), false,
@@ -167,10 +167,10 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
 
   // [contact]
   add_law_keys(keys, "contact", law, contact_laws);
-  add({"contact", "delta_c", T::Number, "dimensionless", show(kinetics.delta_c), false, non_negative(),
+  add({"contact", "delta_c", T::Number, "dimensionless", show(kinetics.delta_c), false, kinetics_bounds::delta_c,
        {}, {}, "bond creation gap / l",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.kinetics.delta_c = number(v); }});
-  add({"contact", "omega", T::Number, "dimensionless", show(kinetics.omega), false, positive(),
+  add({"contact", "omega", T::Number, "dimensionless", show(kinetics.omega), false, kinetics_bounds::omega,
        {}, {}, "radius of the bond rupture zone / l",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.kinetics.omega = number(v); }});
   add({"contact", "bond", T::String, "-", bond_name(kinetics.creation), false, any_value(),

@@ -23,14 +23,24 @@ void require(bool ok, const std::string& key, const std::string& what) {
   if (!ok) throw InputError(key, what);
 }
 
+// A finite number in `in`, or an InputError naming `key`, the value and
+// `what` (e.g. "a density > 0 kg/m^3").
+void require_in(const std::string& key, double v, const Interval& in, const std::string& what) {
+  require(std::isfinite(v) && in.contains(v), key, "got " + num(v) + ", expected " + what);
+}
+
 void check_law(const ContactLaw& law, const std::string& table) {
-  require(std::isfinite(law.h) && law.h >= 0.0, table + ".h", "got " + num(law.h) + ", expected a number >= 0");
-  require(std::isfinite(law.sigma_a) && law.sigma_a >= 0.0, table + ".sigma_a",
-          "got " + num(law.sigma_a) + ", expected a stress >= 0 Pa");
-  require(std::isfinite(law.mu_s) && law.mu_s >= 0.0, table + ".mu_s",
-          "got " + num(law.mu_s) + ", expected a friction coefficient >= 0");
-  require(std::isfinite(law.mu_r) && law.mu_r >= 0.0, table + ".mu_r",
-          "got " + num(law.mu_r) + ", expected a rolling friction coefficient >= 0");
+  namespace lb = law_bounds;
+  require_in(table + ".h", law.h, lb::h, "a number " + lb::h.text());
+  require_in(table + ".sigma_a", law.sigma_a, lb::sigma_a, "a stress " + lb::sigma_a.text() + " Pa");
+  require_in(table + ".mu_s", law.mu_s, lb::mu_s, "a friction coefficient " + lb::mu_s.text());
+  require_in(table + ".mu_r", law.mu_r, lb::mu_r, "a rolling friction coefficient " + lb::mu_r.text());
+}
+
+void check_kinetics(const BondKinetics& k) {
+  namespace kb = kinetics_bounds;
+  require_in("contact.delta_c", k.delta_c, kb::delta_c, "a creation gap / l " + kb::delta_c.text());
+  require_in("contact.omega", k.omega, kb::omega, "a rupture zone radius / l " + kb::omega.text());
 }
 
 // The solver settings, as set at construction or later (set_solver: a
@@ -38,52 +48,45 @@ void check_law(const ContactLaw& law, const std::string& table) {
 void check_solver(const SolverSettings& s) {
   namespace sb = solver_bounds;
   // Integers pass the same Interval test as a double (exact for |n| < 2^53).
-  const auto real = [](const std::string& key, double v, const Interval& in, const std::string& what) {
-    require(std::isfinite(v) && in.contains(v), key, "got " + num(v) + ", expected " + what);
-  };
   const auto integer = [](const std::string& key, int v, const Interval& in, const std::string& what) {
     require(in.contains(v), key, "got " + std::to_string(v) + ", expected " + what);
   };
-  real("solver.dt", s.dt, sb::dt, "a time step " + sb::dt.text() + " s");
-  real("solver.tol", s.tol, sb::tol, "a tolerance " + sb::tol.text());
-  real("solver.tol_max", s.tol_max, sb::tol_max, "a tolerance " + sb::tol_max.text());
+  require_in("solver.dt", s.dt, sb::dt, "a time step " + sb::dt.text() + " s");
+  require_in("solver.tol", s.tol, sb::tol, "a tolerance " + sb::tol.text());
+  require_in("solver.tol_max", s.tol_max, sb::tol_max, "a tolerance " + sb::tol_max.text());
   integer("solver.max_iter", s.max_iter, sb::max_iter, sb::max_iter.text());
   integer("solver.check_every", s.check_every, sb::check_every, sb::check_every.text());
-  real("solver.relax", s.relax, sb::relax, "an over-relaxation factor " + sb::relax.text());
-  real("solver.creep_correction", s.creep_correction, sb::creep_correction,
-       "a fraction " + sb::creep_correction.text());
-  real("solver.extrapolate", s.extrapolate, sb::extrapolate,
-       "the largest move along an NLGS drift in sweeps, " + sb::extrapolate.text() + " (0: off)");
-  real("solver.warm_start", s.warm_start, sb::warm_start,
-       "a fraction of the last step's impulses " + sb::warm_start.text());
+  require_in("solver.relax", s.relax, sb::relax, "an over-relaxation factor " + sb::relax.text());
+  require_in("solver.creep_correction", s.creep_correction, sb::creep_correction,
+             "a fraction " + sb::creep_correction.text());
+  require_in("solver.extrapolate", s.extrapolate, sb::extrapolate,
+             "the largest move along an NLGS drift in sweeps, " + sb::extrapolate.text() + " (0: off)");
+  require_in("solver.warm_start", s.warm_start, sb::warm_start,
+             "a fraction of the last step's impulses " + sb::warm_start.text());
   integer("solver.threads", s.threads, sb::threads, "a number of NLGS threads " + sb::threads.text());
-  real("solver.verlet_margin", s.verlet_margin, sb::verlet_margin,
-       "a margin / smallest diameter " + sb::verlet_margin.text());
+  require_in("solver.verlet_margin", s.verlet_margin, sb::verlet_margin,
+             "a margin / smallest diameter " + sb::verlet_margin.text());
 }
 
 void check_definition(const WorldDef& def) {
   require(std::isfinite(def.gravity.x) && std::isfinite(def.gravity.y), "world.gravity",
           "expected two finite numbers (m/s^2)");
-  require(std::isfinite(def.density) && def.density > 0.0, "world.density",
-          "got " + num(def.density) + ", expected a density > 0 kg/m^3");
+  namespace wb = world_bounds;
+  require_in("world.density", def.density, wb::density, "a density " + wb::density.text() + " kg/m^3");
   if (def.periodic_width)
-    require(std::isfinite(*def.periodic_width) && *def.periodic_width > 0.0, "world.periodic_width",
-            "got " + num(*def.periodic_width) + ", expected a width > 0 m");
+    require_in("world.periodic_width", *def.periodic_width, wb::periodic_width,
+               "a width " + wb::periodic_width.text() + " m");
   if (def.bottom_wall) require(std::isfinite(*def.bottom_wall), "world.bottom_wall", "expected a finite y (m)");
   if (def.top_wall) require(std::isfinite(*def.top_wall), "world.top_wall", "expected a finite y (m)");
   if (def.bottom_wall && def.top_wall)
     require(*def.top_wall > *def.bottom_wall, "world.top_wall",
             "got " + num(*def.top_wall) + ", expected above bottom_wall = " + num(*def.bottom_wall));
   if (def.top_wall_mass)
-    require(std::isfinite(*def.top_wall_mass) && *def.top_wall_mass > 0.0, "world.top_wall_mass",
-            "got " + num(*def.top_wall_mass) + ", expected a mass > 0 kg/m");
+    require_in("world.top_wall_mass", *def.top_wall_mass, wb::top_wall_mass,
+               "a mass " + wb::top_wall_mass.text() + " kg/m");
   check_law(def.bonded_law, "contact");
   check_law(def.unbonded_law, "contact");
-  const BondKinetics& k = def.kinetics;
-  require(std::isfinite(k.delta_c) && k.delta_c >= 0.0, "contact.delta_c",
-          "got " + num(k.delta_c) + ", expected a creation gap / l >= 0");
-  require(std::isfinite(k.omega) && k.omega > 0.0, "contact.omega",
-          "got " + num(k.omega) + ", expected a rupture zone radius / l > 0");
+  check_kinetics(def.kinetics);
   check_solver(def.solver);
 
   double rmax = 0.0;
@@ -198,6 +201,7 @@ void World::set_laws(const ContactLaw& bonded, const ContactLaw& unbonded) {
   impl_->s.unbonded_law = unbonded;
 }
 void World::set_kinetics(const BondKinetics& k) {
+  check_kinetics(k);
   WorldState& s = impl_->s;
   if (k.rupture != s.kinetics.rupture) {
     // The creep fields change meaning (types.hpp, BondRupture): a step's

@@ -161,6 +161,19 @@ TEST(cli_case_file, RangeText) {
   EXPECT_FALSE(cli::positive().contains(std::nan("")));
 }
 
+// Each end of the parser's and of the core's interval, and just beyond it
+// (by 1 for an integer key, by a relative 1e-9 for a number).
+std::vector<double> probe_values(const Interval& parser, const Interval& core, bool integer) {
+  std::vector<double> values;
+  for (const Interval* in : {&parser, &core})
+    for (const auto& [end, outward] : {std::pair{in->min, -1.0}, std::pair{in->max, 1.0}}) {
+      if (!end) continue;
+      values.push_back(*end);
+      values.push_back(*end + outward * (integer ? 1.0 : 1e-9 * (1.0 + std::abs(*end))));
+    }
+  return values;
+}
+
 // The parser and the core read one table of solver bounds (types.hpp
 // solver_bounds): at each end of each [solver] key's interval, as the parser
 // has it and as the core's table has it, and just beyond that end, the parser
@@ -193,14 +206,7 @@ TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
     ASSERT_TRUE(integer ? integers.count(k->key) : reals.count(k->key)) << k->key;
     const Interval& core = integer ? integers.at(k->key).second : reals.at(k->key).second;
     EXPECT_TRUE(core.min || core.max) << k->key << " has no bound";
-    std::vector<double> values;
-    for (const Interval* in : {&k->range, &core})
-      for (const auto& [end, outward] : {std::pair{in->min, -1.0}, std::pair{in->max, 1.0}}) {
-        if (!end) continue;
-        values.push_back(*end);
-        values.push_back(*end + outward * (integer ? 1.0 : 1e-9 * (1.0 + std::abs(*end))));
-      }
-    for (const double v : values) {
+    for (const double v : probe_values(k->range, core, integer)) {
       char text[40];
       std::snprintf(text, sizeof text, integer ? "%.0f" : "%.17g", v);
       const bool parser_accepts = error_of("[solver]\n" + k->key + " = " + text + "\n" + kMinimal) == "(no error)";
@@ -221,6 +227,94 @@ TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
     }
   }
   EXPECT_GE(probes, 4 * static_cast<int>(keys.size()));  // one end at least, from each side, probed twice
+}
+
+// As above for the signed numbers of [world] and [contact] (types.hpp
+// world_bounds, law_bounds, kinetics_bounds): at and just beyond each end,
+// the parser accepts a value exactly when building a World with it does (no
+// disks, so that periodic_width meets only its sign check). The other law
+// tables ([construction], [initial], [residual]) must carry the same
+// intervals as [contact]'s law keys.
+TEST(cli_case_file, WorldAndContactKeysAndTheCoreAgreeAtEveryBound) {
+  using Set = void (*)(WorldDef&, double);
+  struct Probe {
+    Interval core;
+    Set set;
+  };
+  const std::map<std::string, Probe> probes = {
+      {"world.density", {world_bounds::density, [](WorldDef& d, double v) { d.density = v; }}},
+      {"world.periodic_width", {world_bounds::periodic_width, [](WorldDef& d, double v) { d.periodic_width = v; }}},
+      {"world.top_wall_mass", {world_bounds::top_wall_mass, [](WorldDef& d, double v) { d.top_wall_mass = v; }}},
+      {"contact.h", {law_bounds::h, [](WorldDef& d, double v) { d.bonded_law.h = v; }}},
+      {"contact.sigma_a", {law_bounds::sigma_a, [](WorldDef& d, double v) { d.bonded_law.sigma_a = v; }}},
+      {"contact.mu_s", {law_bounds::mu_s, [](WorldDef& d, double v) { d.unbonded_law.mu_s = v; }}},
+      {"contact.mu_r", {law_bounds::mu_r, [](WorldDef& d, double v) { d.unbonded_law.mu_r = v; }}},
+      {"contact.delta_c", {kinetics_bounds::delta_c, [](WorldDef& d, double v) { d.kinetics.delta_c = v; }}},
+      {"contact.omega", {kinetics_bounds::omega, [](WorldDef& d, double v) { d.kinetics.omega = v; }}}};
+  const auto same = [](const Interval& a, const Interval& b) {
+    return a.min == b.min && a.min_exclusive == b.min_exclusive && a.max == b.max &&
+           a.max_exclusive == b.max_exclusive;
+  };
+  int probed = 0;
+  for (const auto& [name, probe] : probes) {
+    const std::string table = name.substr(0, name.find('.'));
+    const std::string key = name.substr(name.find('.') + 1);
+    const cli::KeySpec* spec = nullptr;
+    for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of(table))
+      if (k->key == key) spec = k;
+    ASSERT_NE(spec, nullptr) << name;
+    EXPECT_TRUE(probe.core.min || probe.core.max) << name << " has no bound";
+    for (const double v : probe_values(spec->range, probe.core, false)) {
+      char text[40];
+      std::snprintf(text, sizeof text, "%.17g", v);
+      const bool parser_accepts = error_of("[" + table + "]\n" + key + " = " + text + "\n" + kMinimal) == "(no error)";
+      WorldDef def;
+      probe.set(def, v);
+      bool core_accepts = true;
+      try {
+        World world(def);
+      } catch (const InputError&) {
+        core_accepts = false;
+      }
+      EXPECT_EQ(parser_accepts, core_accepts) << name << " = " << text;
+      EXPECT_EQ(core_accepts, probe.core.contains(v)) << name << " = " << text;
+      ++probed;
+    }
+  }
+  EXPECT_GE(probed, 4 * static_cast<int>(probes.size()));
+  for (const std::string table : {"construction", "initial", "residual"})
+    for (const std::string key : {"h", "sigma_a", "mu_s", "mu_r"}) {
+      const cli::KeySpec* spec = nullptr;
+      for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of(table))
+        if (k->key == key) spec = k;
+      ASSERT_NE(spec, nullptr) << table << "." << key;
+      EXPECT_TRUE(same(spec->range, probes.at("contact." + key).core)) << table << "." << key;
+    }
+}
+
+// Settings made in code after construction meet the same checks: a law or
+// bond kinetics outside its interval is refused and leaves the world as it was.
+TEST(cli_case_file, LawsAndKineticsSetLaterAreChecked) {
+  WorldDef def;
+  World world(def);
+  ContactLaw bad;
+  bad.mu_s = -0.1;
+  EXPECT_THROW(world.set_laws(bad, ContactLaw{}), InputError);
+  EXPECT_THROW(world.set_laws(ContactLaw{}, bad), InputError);
+  EXPECT_EQ(world.state().unbonded_law.mu_s, ContactLaw{}.mu_s);
+  BondKinetics k;
+  k.omega = 0.0;
+  try {
+    world.set_kinetics(k);
+    ADD_FAILURE() << "omega = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "contact.omega");
+    EXPECT_NE(std::string(e.what()).find("> 0"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(world.state().kinetics.omega, BondKinetics{}.omega);
+  k = BondKinetics{};
+  k.delta_c = std::nan("");
+  EXPECT_THROW(world.set_kinetics(k), InputError);
 }
 
 TEST(cli_case_file, ProtocolDefaultsAreTheCoreDefaults) {

@@ -1,8 +1,8 @@
 // The admissible values of a setting: an interval with open or closed ends,
 // and the words an error message quotes ("in [0, 1]", "> 0"). A bound is
-// written once (e.g. solver_bounds in types.hpp) and read by both the core's
-// input checks (world.cpp) and the case-file parser (cli/keys), so the two
-// cannot drift apart.
+// written once (solver_bounds, law_bounds, kinetics_bounds, world_bounds in
+// types.hpp) and read by both the core's input checks (world.cpp) and the
+// case-file parser (cli/keys), so the two cannot drift apart.
 #pragma once
 
 #include <optional>

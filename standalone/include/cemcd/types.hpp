@@ -38,6 +38,15 @@ struct ContactLaw {
   double tensile_threshold(double l) const { return h * l * sigma_a; }
 };
 
+// The admissible values of each ContactLaw field, read by the core's check
+// (world.cpp) and by the law keys of the case file (cli/keys.cpp).
+namespace law_bounds {
+inline constexpr Interval h = non_negative();
+inline constexpr Interval sigma_a = non_negative();  // Pa
+inline constexpr Interval mu_s = non_negative();
+inline constexpr Interval mu_r = non_negative();
+}  // namespace law_bounds
+
 // When contacts become bonded.
 enum class BondCreation : std::uint8_t {
   Never,     // no bond ever forms
@@ -65,6 +74,13 @@ struct BondKinetics {
   BondCreation creation = BondCreation::Touching;
   BondRupture rupture = BondRupture::Displacement;
 };
+
+// As law_bounds, for BondKinetics. omega = 0 would break every bond at its
+// first move.
+namespace kinetics_bounds {
+inline constexpr Interval delta_c = non_negative();
+inline constexpr Interval omega = positive();
+}  // namespace kinetics_bounds
 
 struct SolverSettings {
   double dt = 1e-4;       // time step, s
@@ -143,6 +159,14 @@ struct WorldDef {
   SolverSettings solver;
   std::vector<DiskDef> disks;
 };
+
+// As law_bounds, for the numbers of WorldDef that have a sign (a wall's y and
+// the gravity may be any finite number).
+namespace world_bounds {
+inline constexpr Interval density = positive();         // kg/m^3
+inline constexpr Interval periodic_width = positive();  // m (and more than two diameters: world.cpp)
+inline constexpr Interval top_wall_mass = positive();   // kg/m
+}  // namespace world_bounds
 
 // Bad input: names the offending key (or disk) and what was expected.
 class InputError : public std::runtime_error {
