@@ -1,4 +1,5 @@
-# The cemcd YADE plugin: libcemcd_yade.so = the YADE classes (src/CemcdYade.*)
+# The cemcd YADE plugin: libcemcd_yade.so = the YADE classes (src/CemcdYade.*,
+# src/CemcdPython.cpp, src/engine_impl.hpp)
 # + the glue (src/bridge.*) + the standalone core's own sources, compiled
 # here (no second copy of any solver code). Configure INSIDE the chroot:
 #   scripts/yade/build_plugin.sh yade_plugin
@@ -24,7 +25,7 @@ target_compile_definitions(cemcd_core_yade PRIVATE NDEBUG)
 set_target_properties(cemcd_core_yade PROPERTIES
     CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
 
-cemcd_add_yade_plugin(cemcd_yade src/CemcdYade.cpp)
+cemcd_add_yade_plugin(cemcd_yade src/CemcdYade.cpp src/CemcdPython.cpp)
 target_include_directories(cemcd_yade PRIVATE src)
 target_link_libraries(cemcd_yade PRIVATE cemcd_core_yade)
 install(TARGETS cemcd_yade LIBRARY DESTINATION .)
