@@ -259,9 +259,7 @@ TEST(cli_case_file, WorldAndContactKeysAndTheCoreAgreeAtEveryBound) {
   for (const auto& [name, probe] : probes) {
     const std::string table = name.substr(0, name.find('.'));
     const std::string key = name.substr(name.find('.') + 1);
-    const cli::KeySpec* spec = nullptr;
-    for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of(table))
-      if (k->key == key) spec = k;
+    const cli::KeySpec* spec = cli::KeyRegistry::get().find_key(table, key);
     ASSERT_NE(spec, nullptr) << name;
     EXPECT_TRUE(probe.core.min || probe.core.max) << name << " has no bound";
     for (const double v : probe_values(spec->range, probe.core, false)) {
@@ -284,9 +282,7 @@ TEST(cli_case_file, WorldAndContactKeysAndTheCoreAgreeAtEveryBound) {
   EXPECT_GE(probed, 4 * static_cast<int>(probes.size()));
   for (const std::string table : {"construction", "initial", "residual"})
     for (const std::string key : {"h", "sigma_a", "mu_s", "mu_r"}) {
-      const cli::KeySpec* spec = nullptr;
-      for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of(table))
-        if (k->key == key) spec = k;
+      const cli::KeySpec* spec = cli::KeyRegistry::get().find_key(table, key);
       ASSERT_NE(spec, nullptr) << table << "." << key;
       EXPECT_TRUE(same(spec->range, probes.at("contact." + key).core)) << table << "." << key;
     }

@@ -67,9 +67,9 @@ py::dict CemcdEngine::observe()
 	o["inertia_number"] = r.inertia_number;
 	o["converged"]      = m.world->last_report().converged;
 	const cemcd::WorldState& st = m.world->state();
-	o["bottom_wall_y"]  = st.bottom.present ? st.bottom.y : std::numeric_limits<double>::quiet_NaN();
-	o["top_wall_y"]     = st.top.present ? st.top.y : std::numeric_limits<double>::quiet_NaN();
-	o["top_wall_x_shift"] = st.top.present ? st.top.x_shift : std::numeric_limits<double>::quiet_NaN();
+	o["bottom_wall_y"]  = st.bottom.present ? st.bottom.y : nan();
+	o["top_wall_y"]     = st.top.present ? st.top.y : nan();
+	o["top_wall_x_shift"] = st.top.present ? st.top.x_shift : nan();
 	return o;
 }
 

@@ -97,8 +97,6 @@ namespace {
 
 	Real box_half_y(const Body& b) { return static_cast<Box*>(b.shape.get())->extents[1]; }
 
-	double nan() { return std::numeric_limits<double>::quiet_NaN(); }
-
 } // namespace
 
 void Ip2_CemcdMat_CemcdMat_CemcdPhys::go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>& I)

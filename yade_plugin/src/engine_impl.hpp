@@ -3,6 +3,7 @@
 // Python methods). Not installed: internal to the plugin.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -25,6 +26,9 @@ struct CemcdEngineImpl {
 	shared_ptr<CemcdMat>          mat; // the disks' material (parameters read every step)
 	bool                          stress_mode_applied = false;
 };
+
+// A Real attribute's "not set" (YADE's NaN convention).
+inline double nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
 // Errors reach Python as RuntimeError, prefixed with the engine's name.
 [[noreturn]] inline void fail(const std::string& what) { throw std::runtime_error("CemcdEngine: " + what); }
