@@ -97,6 +97,27 @@ def test_cemcd_accepts_generated_cases(tmp_path):
     assert r.returncode == 2 and "sample.from" in r.stderr
 
 
+@needs_cemcd
+@pytest.mark.parametrize("scale", sorted(studies.SCALES))
+def test_cemcd_parses_every_generated_case(scale, tmp_path):
+    """Every case a study writes passes cemcd's key checks as it is (no --set): a bound tightened in the
+    parser must not reject a study's run days into it. cemcd checks every key before it reads sample.from,
+    so a case started without its source must fail on sample.from alone; a sample case runs one step."""
+    runs = studies.build_runs(scale)
+    studies.write_cases(runs, tmp_path, scale)
+    for r in runs:
+        case = tmp_path / "cases" / f"{r.name}.toml"
+        out = tmp_path / "out" / r.name
+        if r.deps:
+            p = cemcd("run", case, "--out", out)
+            lines = p.stderr.strip().splitlines()
+            assert p.returncode == 2 and len(lines) == 1 and lines[0].startswith("cemcd: error: sample.from: "), \
+                (r.name, p.stderr)
+            assert not out.exists(), r.name  # nothing half-written
+        else:
+            p = cemcd("run", case, "--out", out, "--stop-after-steps", "1")
+            assert p.returncode == 0, (r.name, p.stderr)
+
 def _fake_study(out: Path, scale: str = "small"):
     """A synthetic study: every run of the scale 'finished' with made-up numbers."""
     runs = studies.build_runs(scale)
