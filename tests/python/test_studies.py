@@ -118,6 +118,7 @@ def test_cemcd_parses_every_generated_case(scale, tmp_path):
             p = cemcd("run", case, "--out", out, "--stop-after-steps", "1")
             assert p.returncode == 0, (r.name, p.stderr)
 
+
 def _fake_study(out: Path, scale: str = "small"):
     """A synthetic study: every run of the scale 'finished' with made-up numbers."""
     runs = studies.build_runs(scale)
