@@ -316,9 +316,9 @@ def section_fig13_18(st, R, L):
     M = plots.coulomb_slope(st)
     L.append(f"- paper: {R.quote('steady_approaches_cohesionless_envelope')}.")
     if cem and not math.isnan(M):
-        _verdict(L, all(abs(r[6] - M) < 0.25 * M for r in cem),
-                 f"the steady q*/p* ({', '.join(f(r[6]) for r in cem)}) is within 25 % of the cohesionless "
-                 f"{f(M)}.")
+        ok, where = _holds_at_each({r[2]: r[6] for r in cem}, lambda x: abs(x - M) < 0.25 * M)
+        _verdict(L, ok, f"the steady q*/p* ({', '.join(f(r[6]) for r in cem)}) is within 25 % of the cohesionless "
+                        f"{f(M)}{where}.")
 
     _fig(L, "fig15_profiles", "Fig. 15: displacement profiles")
     L.append(f"- paper: {R.quote('band_localized_low_sigma')}; {R.quote('band_homogeneous_high_sigma')}.")
@@ -398,7 +398,8 @@ def section_fig13_18(st, R, L):
         _verdict(L, spread < 0.05 if len(be) >= 2 else None,
                  "the same band void ratio for all sigma* (spread < 0.05)" + ("." if len(be) >= 2 else " (one test)."))
         if not math.isnan(ce):
-            _verdict(L, all(abs(x - ce) < 0.05 for x in be), "equal to the cohesionless steady-state value (within 0.05).")
+            ok, where = _holds_at_each({r[2]: r[5] for r in cem}, lambda x: abs(x - ce) < 0.05)
+            _verdict(L, ok, f"equal to the cohesionless steady-state value (within 0.05){where}.")
 
     _fig(L, "fig18_kappa", "Fig. 18: proportion of cemented contacts in the band")
     L.append(f"- paper: {R.quote('steady_kappa_vanishes')}; {R.quote('steady_kappa_decay_faster_high_sigma')}.")

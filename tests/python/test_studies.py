@@ -247,6 +247,24 @@ def test_steady_verdicts_initial_peak_and_localization(tmp_path):
     assert "**does not agree**: kappa in the band below 0.1 at the end; not at 0.02, 0.08, 0.15, 0.3." in text
 
 
+
+def test_steady_verdicts_against_the_cohesionless_name_where_they_fail(tmp_path):
+    # Figs. 14 and 17 compare each cemented steady shear with the cohesionless one (0.5 and 0.3 in the fake
+    # study); a failing verdict names the sigma* where it fails, as the others over several sigma* do.
+    _fake_study(tmp_path)
+    text = report.write_report(tmp_path).read_text()
+    assert "**agrees**: the steady q*/p* (0.5, 0.5, 0.5, 0.5) is within 25 % of the cohesionless 0.5." in text
+    assert "**agrees**: equal to the cohesionless steady-state value (within 0.05)." in text
+    d = tmp_path / "runs" / "steady_cem_s0.02"
+    summ = json.loads((d / "summary.json").read_text())
+    summ["stages"][-1]["steady_ratio"]["value"] = 0.7       # 40 % above 0.5
+    summ["stages"][-1]["band_void_ratio"]["value"] = 0.36   # 0.06 above 0.3
+    (d / "summary.json").write_text(json.dumps(summ))
+    text = report.write_report(tmp_path).read_text()
+    assert ("**does not agree**: the steady q*/p* (0.7, 0.5, 0.5, 0.5) is within 25 % of the cohesionless 0.5; "
+            "not at 0.02.") in text
+    assert "**does not agree**: equal to the cohesionless steady-state value (within 0.05); not at 0.02." in text
+
 def _two_profiles(out: Path, name: str, lo0: float, hi0: float, lo1: float, hi1: float):
     """Profiles at gamma 1 and 2 of a fake steady shear (y_wall 0.25, <d> 0.01: 25 <d> high) whose first unit of
     gamma sheared the band [lo0, hi0] of y / y_wall and whose second shears [lo1, hi1]; the steady part from 1."""
