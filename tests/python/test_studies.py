@@ -247,7 +247,6 @@ def test_steady_verdicts_initial_peak_and_localization(tmp_path):
     assert "**does not agree**: kappa in the band below 0.1 at the end; not at 0.02, 0.08, 0.15, 0.3." in text
 
 
-
 def test_steady_verdicts_against_the_cohesionless_name_where_they_fail(tmp_path):
     # Figs. 14 and 17 compare each cemented steady shear with the cohesionless one (0.5 and 0.3 in the fake
     # study); a failing verdict names the sigma* where it fails, as the others over several sigma* do.
@@ -264,6 +263,7 @@ def test_steady_verdicts_against_the_cohesionless_name_where_they_fail(tmp_path)
     assert ("**does not agree**: the steady q*/p* (0.7, 0.5, 0.5, 0.5) is within 25 % of the cohesionless 0.5; "
             "not at 0.02.") in text
     assert "**does not agree**: equal to the cohesionless steady-state value (within 0.05); not at 0.02." in text
+
 
 def _two_profiles(out: Path, name: str, lo0: float, hi0: float, lo1: float, hi1: float):
     """Profiles at gamma 1 and 2 of a fake steady shear (y_wall 0.25, <d> 0.01: 25 <d> high) whose first unit of
