@@ -8,7 +8,8 @@ project(cemcd_yade CXX)
 include(${CMAKE_CURRENT_LIST_DIR}/yade_flags.cmake)
 
 set(CEMCD_ROOT "${CMAKE_CURRENT_LIST_DIR}/..")
-file(GLOB CEMCD_CORE_SOURCES CONFIGURE_DEPENDS "${CEMCD_ROOT}/standalone/src/*.cpp")
+file(GLOB CEMCD_CORE_SOURCES CONFIGURE_DEPENDS "${CEMCD_ROOT}/standalone/src/*.cpp"
+                                               "${CEMCD_ROOT}/standalone/src/solver/*.cpp")
 
 # The core and the glue need no YADE header: compiled with the standalone
 # build's flags (-O2 -DNDEBUG, no YADE defines), so that the plugin computes
@@ -21,7 +22,11 @@ add_library(cemcd_core_yade OBJECT ${CEMCD_CORE_SOURCES} src/bridge.cpp)
 target_include_directories(cemcd_core_yade PUBLIC "${CEMCD_ROOT}/standalone/include"
                                            PRIVATE "${CEMCD_ROOT}/standalone/src")
 target_compile_options(cemcd_core_yade PRIVATE -O2 -ffp-contract=off -Wall -Wextra -Wno-unknown-pragmas)
-target_compile_definitions(cemcd_core_yade PRIVATE NDEBUG)
+# Eigen as the standalone core uses it (standalone/CMakeLists.txt): YADE's own
+# EIGEN_DONT_VECTORIZE EIGEN_DONT_ALIGN, so one definition of every Eigen template.
+target_include_directories(cemcd_core_yade SYSTEM PRIVATE /usr/include/eigen3)
+target_compile_definitions(cemcd_core_yade PRIVATE NDEBUG EIGEN_DONT_VECTORIZE EIGEN_DONT_ALIGN
+                                                   EIGEN_DISABLE_UNALIGNED_ARRAY_ASSERT EIGEN_MPL2_ONLY)
 set_target_properties(cemcd_core_yade PROPERTIES
     CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
 

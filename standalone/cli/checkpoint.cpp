@@ -30,7 +30,7 @@ static_assert(sizeof(Vec2) == 16);
 static_assert(sizeof(Wall) == 48);
 static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 80);
+static_assert(sizeof(SolverSettings) == 112);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
@@ -61,6 +61,10 @@ template <class A> void fields(A& a, SolverSettings& s) {
   if (a.version() >= 5) a(s.extrapolate);  // version 4: plain NLGS (0)
   if (a.version() >= 6) a(s.threads);      // versions 4, 5: one thread (1)
   if (a.version() >= 8) a(s.warm_start);   // versions 4-7: full warm start (1)
+  if (a.version() >= 9) {                  // versions 4-8: nlgs (and the other defaults)
+    a(s.method); a(s.velocity_tol); a(s.proximal_stiffness); a(s.newton_sweeps); a(s.newton_max_solves);
+    a(s.anderson_depth);
+  }
 }
 template <class A> void fields(A& a, SolverBody& b) {
   a(b.vx); a(b.vy); a(b.w); a(b.imx); a(b.imy); a(b.iI); a(b.r);
@@ -186,6 +190,17 @@ class Loader {
 
 }  // namespace
 
+std::uint32_t oldest_version_for(const SolverSettings& solver) {
+  const SolverSettings d{};
+  const bool method_default = solver.method == d.method && solver.velocity_tol == d.velocity_tol &&
+                              solver.proximal_stiffness == d.proximal_stiffness &&
+                              solver.newton_sweeps == d.newton_sweeps &&
+                              solver.newton_max_solves == d.newton_max_solves &&
+                              solver.anderson_depth == d.anderson_depth;
+  if (!method_default) return kCheckpointVersion;
+  return solver.warm_start == 1.0 ? kVersionWithoutWarmStart : kVersionWithoutMethod;
+}
+
 std::uint64_t case_hash(const std::string& text) {
   std::uint64_t h = 14695981039346656037ull;
   for (unsigned char c : text) {
@@ -197,7 +212,7 @@ std::uint64_t case_hash(const std::string& text) {
 
 std::string encode_checkpoint(std::uint64_t hash, const WorldState& world, const RunBook& book) {
   // The oldest version that holds the state (checkpoint.hpp: kVersionWithoutWarmStart).
-  const std::uint32_t version = world.solver.warm_start == 1.0 ? kVersionWithoutWarmStart : kCheckpointVersion;
+  const std::uint32_t version = oldest_version_for(world.solver);
   Saver payload(version);
   payload(world);
   payload(book);

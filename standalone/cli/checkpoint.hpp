@@ -6,7 +6,8 @@
 // Format (version kCheckpointVersion below, little-endian, no padding bytes;
 // see checkpoint.cpp; version 4: the 64-byte Contact, without opened;
 // version 5: SolverSettings::extrapolate; version 6: SolverSettings::threads;
-// version 7: BondKinetics::rupture; version 8: SolverSettings::warm_start):
+// version 7: BondKinetics::rupture; version 8: SolverSettings::warm_start;
+// version 9: SolverSettings::method and the settings of the other methods):
 //   "CEMCDCKP"  u32 version  u32 0x01020304 (byte order)  u64 case hash
 //   u64 payload bytes, payload: WorldState then RunBook, field by field
 //   (a vector: u64 count then its elements; a string: u64 length then bytes)
@@ -25,7 +26,7 @@
 
 namespace cemcd::cli {
 
-inline constexpr std::uint32_t kCheckpointVersion = 8;
+inline constexpr std::uint32_t kCheckpointVersion = 9;
 // Versions 4 (no solver.extrapolate; read as 0), 5 (no solver.threads;
 // read as 1), 6 (no contact.rupture; read as displacement) and 7 (no
 // solver.warm_start; read as 1) are still read.
@@ -34,6 +35,10 @@ inline constexpr std::uint32_t kOldestReadable = 4;
 // cemcd wrote before version 8, so that a sample remade now has the hash a
 // `sample.from` case and its checkpoints recorded (--resume checks it).
 inline constexpr std::uint32_t kVersionWithoutWarmStart = 7;
+// Likewise a state whose method settings are all at their defaults is
+// written as version 8 (or 7): only states that use them need version 9.
+inline constexpr std::uint32_t kVersionWithoutMethod = 8;
+std::uint32_t oldest_version_for(const SolverSettings& solver);
 
 struct Checkpoint {
   std::uint64_t case_hash = 0;  // case_hash() of the resolved case

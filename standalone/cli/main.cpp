@@ -1,6 +1,7 @@
 // The `cemcd` program: command line only (CLI11). Subcommands:
 //   cemcd run CASE.toml --out DIR [--set table.key=value ...] [--resume]
 //   cemcd bench --disks N [--sweeps K] [--steps S] [--seed X] [--threads T] [--json]
+//   cemcd bench --state DIR [--method M] [--set solver.KEY=VALUE ...] [--make-reference] [--json]
 // Exit status: 0 done; 2 bad input (one line on stderr, nothing written);
 // 1 failure while running (I/O); 128 + signal after SIGINT / SIGTERM
 // (a checkpoint of the last finished step written first).
@@ -15,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "bench_state.hpp"
 #include "case_file.hpp"
 #include "cemcd/types.hpp"
 #include "keys.hpp"
@@ -123,8 +125,46 @@ int main(int argc, char** argv) {
 
   // --- cemcd bench (implemented in bench.cpp) ---
   cemcd::cli::BenchOptions bench_options;
-  CLI::App* bench = app.add_subcommand("bench", "time NLGS steps on a generated sample");
-  bench->add_option("--disks", bench_options.disks, "number of disks")->required();
+  cemcd::cli::BenchStateOptions state_options;
+  CLI::App* bench = app.add_subcommand(
+      "bench", "time NLGS steps on a generated sample (--disks), or measure a solver on a saved state (--state)");
+  CLI::Option* disks_option = bench->add_option("--disks", bench_options.disks, "number of disks");
+  CLI::Option* state_option = bench->add_option(
+      "--state", state_options.state,
+      "work-precision benchmark: one step from DIR/state.bin (or checkpoint.bin), measured against "
+      "DIR/reference.bin after every sweep and solve");
+  disks_option->excludes(state_option);
+  bench->add_option("--method", state_options.method, "--state: solver.method (nlgs | newton | anderson)")
+      ->needs(state_option);
+  bench->add_option("--set", state_options.sets, "--state: override a solver setting, solver.KEY=VALUE (repeatable)")
+      ->needs(state_option);
+  bench->add_flag("--make-reference", state_options.make_reference,
+                  "--state: solve the step by two methods to a natural-map residual <= 1e-10, check that their "
+                  "velocities agree to 1e-8, write DIR/reference.bin and reference.json")
+      ->needs(state_option);
+  bench->add_option("--reference-check", state_options.reference_check,
+                    "--make-reference: the second method, newton-cold (from zero impulses) or nlgs")
+      ->check(CLI::IsMember({"newton-cold", "nlgs"}));
+  bench->add_flag("--force-reference", state_options.force_reference,
+                  "--make-reference: write the reference even if the checks fail (diagnostics; reference.json says so)");
+  bench->add_option("--perturb", state_options.perturb,
+                    "--state: first move every free disk by this fraction of its radius, in a pseudo-random "
+                    "direction (how much the step's solution depends on its data)")
+      ->check(CLI::Range(0.0, 1e-2));
+  bench->add_option("--state-steps", state_options.steps,
+                    "--state: steps run from the state (only the first is measured; the final velocities are "
+                    "those --dump-velocities prints)")
+      ->check(CLI::Range(1, 1000000));
+  bench->add_flag("--dump-velocities", state_options.dump_velocities,
+                  "--state: print every solver body's velocities beside the reference's (JSON)");
+  bench->add_flag("--reference-records", state_options.keep_records, "--make-reference: print both solves' records");
+  bench->add_option("--reference-method", state_options.reference_method,
+                    "--make-reference: the first method, newton or nlgs")
+      ->check(CLI::IsMember({"newton", "nlgs"}));
+  bench->add_option("--reference-sweeps", state_options.reference_sweeps, "--reference-check nlgs: sweeps at most");
+  bench->add_option("--record-ratio", state_options.record_ratio,
+                    "--state: records at sweep counts growing by this ratio (and after every solve)")
+      ->check(CLI::Range(1.0, 1e9));
   bench->add_option("--sweeps", bench_options.sweeps, "NLGS sweeps per step (0: solve to tolerance)");
   bench->add_option("--steps", bench_options.steps, "time steps timed");
   bench->add_option("--seed", bench_options.seed, "sample seed");
@@ -146,6 +186,14 @@ int main(int argc, char** argv) {
     return run_command(case_path, out_dir, sets, run_options);
   }
   if (*bench) {
+    if (!state_options.state.empty()) {
+      state_options.json = bench_options.json;
+      return exit_status_of([&] { return cemcd::cli::run_bench_state(state_options); });
+    }
+    if (disks_option->count() == 0) {
+      print_error("bench: give --disks N (a generated sample) or --state DIR (a saved one)");
+      return 2;
+    }
     return exit_status_of([&] { return cemcd::cli::run_bench(bench_options); });
   }
   return 2;

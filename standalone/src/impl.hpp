@@ -5,8 +5,8 @@
 
 #include "cemcd/world.hpp"
 #include "constraints.hpp"
-#include "extrapolate.hpp"
 #include "parts.hpp"
+#include "solver/solver.hpp"
 
 namespace cemcd {
 
@@ -14,10 +14,11 @@ struct World::Impl {
   WorldState s;
   // scratch, derived from s (never saved)
   std::vector<detail::Constraint> constraints;
-  // solver.extrapolate > 0: the free velocities of the step (the velocities
-  // are rebuilt from them after a move along the drift) and the drift.
+  // The free velocities of the step (a solver rebuilds the velocities from
+  // them and the impulses) and what the solvers keep between steps.
   std::vector<SolverBody> free_bodies;
-  detail::DriftState drift;
+  detail::SolverScratch solver;
+  std::function<void(const SolveProgress&)> observer;  // benchmarks: World::set_solve_observer
   // solver.threads >= 2: this step's split of the contacts (parts.hpp).
   detail::Parts parts;
   StepReport report;

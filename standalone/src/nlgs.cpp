@@ -609,6 +609,29 @@ void store(const std::vector<Constraint>& cs, WorldState& s) {
   }
 }
 
+void apply_impulse_change(const Constraint& c, double dn, double dt, double dr, SolverBody& A, SolverBody& B) {
+  apply(c, dn, dt, dr, A, B);
+}
+
+ContactBounds contact_bounds(const Contact& ct, const Constraint& c, const SolveLaws& L) {
+  const Derived d = derive(ct, c, L);
+  return {d.fa, d.mu, d.mur};
+}
+
+void local_velocity_of(const Contact& ct, const Constraint& c, const std::vector<SolverBody>& bodies,
+                       const SolveLaws& L, double u[3]) {
+  const LocalVelocity v = local_velocity(c, derive(ct, c, L), bodies[c.a], bodies[c.b]);
+  u[0] = v.un;
+  u[1] = v.ut;
+  u[2] = v.wr;
+}
+
+LocalSolution local_solution_of(const Contact& ct, const Constraint& c, const std::vector<SolverBody>& bodies,
+                                const SolveLaws& L) {
+  const Solution sol = local_solve(c, ct, derive(ct, c, L), L, bodies[c.a], bodies[c.b]);
+  return {{sol.p[0], sol.p[1], sol.p[2]}, sol.status};
+}
+
 std::size_t count_active(const std::vector<Constraint>& cs) {
   std::size_t n = 0;
   for (const Constraint& c : cs) n += c.a >= 0;

@@ -81,6 +81,32 @@ Residual check_parts(const std::vector<Contact>& contacts, const std::vector<Con
                      const std::vector<SolverBody>& bodies, const SolveLaws& laws, const Parts& parts,
                      bool parallel = true);
 
+// What the passes of other solvers (solver/*.cpp) read of one contact: its
+// thresholds and the exact local solution against the current velocities.
+struct ContactBounds {
+  double fa = 0.0;   // tensile threshold as an impulse, f_a dt (bonded), N s/m
+  double mu = 0.0;   // sliding friction coefficient
+  double mur = 0.0;  // rolling threshold / S: mu_r l, m
+};
+ContactBounds contact_bounds(const Contact& ct, const Constraint& c, const SolveLaws& laws);
+
+// Local velocity u = (u_n, u_t, w_r) of contact c with its biases (gap,
+// creep), from the current body velocities, m/s, m/s, rad/s.
+void local_velocity_of(const Contact& ct, const Constraint& c, const std::vector<SolverBody>& bodies,
+                       const SolveLaws& laws, double u[3]);
+
+// The exact local solution of contact c given every other impulse (the
+// sweep's update, not applied): impulses and status.
+struct LocalSolution {
+  double p[3];
+  Status status;
+};
+LocalSolution local_solution_of(const Contact& ct, const Constraint& c, const std::vector<SolverBody>& bodies,
+                                const SolveLaws& laws);
+
+// Applies an impulse change (dn, dt, dr) of contact c to its two bodies, as a sweep does.
+void apply_impulse_change(const Constraint& c, double dn, double dt, double dr, SolverBody& A, SolverBody& B);
+
 // Creep of the bonded contacts from the end-of-step velocities (the impulses
 // are already in the contacts).
 void store(const std::vector<Constraint>& cs, WorldState& s);

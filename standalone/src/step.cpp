@@ -6,12 +6,12 @@
 
 #include "bonds.hpp"
 #include "detect.hpp"
-#include "extrapolate.hpp"
 #include "geometry.hpp"
 #include "impl.hpp"
 #include "integrate.hpp"
 #include "nlgs.hpp"
 #include "passes.hpp"
+#include "solver/solver.hpp"
 
 namespace cemcd {
 
@@ -19,7 +19,6 @@ StepReport World::step() {
   Impl& m = *impl_;
   WorldState& s = m.s;
   const SolverSettings& st = s.solver;
-  StepReport rep;
 
   // 1. detect: rebuild the neighbour list once the disks may have moved by
   //    half the margin since the last rebuild.
@@ -35,46 +34,18 @@ StepReport World::step() {
   // 2. free velocities, 3. prepare, 4. warm start (from solver.warm_start of
   //    the last step's impulses)
   detail::free_velocities(s);
-  const bool follow = st.extrapolate > 0.0;
-  if (follow) m.free_bodies = s.disks.solver;
+  m.free_bodies = s.disks.solver;
   detail::prepare(s, m.constraints);
+  if (st.method != SolverMethod::Nlgs) detail::proximal_center(m.solver.proximal, s.contacts, m.constraints);
   if (st.warm_start != 1.0) detail::scale_impulses(s, st.warm_start);
   const detail::Passes passes(s, m.constraints, m.parts);
   passes.warm_start();
-  const detail::SolveLaws& laws = passes.laws;
   const std::size_t n_active = detail::count_active(m.constraints);
 
-  // 5. solve: NLGS sweeps, convergence checked by a separate pass
-  if (n_active == 0) {
-    rep.converged = true;
-  }
-  if (follow) detail::drift_begin(m.drift, s.contacts.size());
-  while (!rep.converged && rep.iterations < st.max_iter) {
-    passes.sweep();
-    ++rep.iterations;
-    if (rep.iterations == 1 || rep.iterations % st.check_every == 0 ||
-        rep.iterations == st.max_iter) {
-      const detail::Residual r = passes.check();
-      rep.residual_qm = r.qm;
-      rep.residual_max = r.max;
-      rep.n_open = r.open;
-      rep.n_stick = r.stick;
-      rep.n_slide = r.slide;
-      rep.n_roll = r.roll;
-      rep.converged = r.qm <= st.tol && r.max <= st.tol_max;
-    }
-    if (follow && !rep.converged &&
-        detail::follow_drift(m.drift, rep.iterations, s.contacts, m.constraints, laws, st.extrapolate,
-                             passes.parts)) {
-      s.disks.solver = m.free_bodies;  // velocities consistent with the moved impulses
-      passes.warm_start();
-    }
-  }
+  // 5. solve, by solver.method (solver/solver.hpp)
+  const detail::SolveInput input{s, m.constraints, passes, m.free_bodies, n_active, m.solver, &m.observer};
+  StepReport rep = detail::solve(input);
   if (!rep.converged) ++s.counters.unconverged_steps;
-  if (follow) {
-    rep.drift_moves = m.drift.moves;
-    rep.drift_sweeps = m.drift.sweeps_skipped;
-  }
   rep.n_constraints = static_cast<int>(n_active);
 
   // 6. store: the impulses are already in the contacts (those outside the
@@ -124,14 +95,17 @@ std::int64_t World::benchmark_sweeps(int sweeps) {
   return static_cast<std::int64_t>(sweeps) * static_cast<std::int64_t>(n_active);
 }
 
+void World::set_solve_observer(std::function<void(const SolveProgress&)> observer) {
+  impl_->observer = std::move(observer);
+}
+
 std::size_t World::memory_bytes() const {
   const Impl& m = *impl_;
   const Disks& d = m.s.disks;
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return sizeof(Impl) + bytes(d.id) + bytes(d.x) + bytes(d.y) + bytes(d.theta) + bytes(d.r) +
          bytes(d.flags) + bytes(d.solver) + bytes(d.loads) + bytes(m.s.contacts) +
-         bytes(m.constraints) + bytes(m.free_bodies) + bytes(m.drift.x) + bytes(m.drift.d_prev) +
-         bytes(m.parts.begin) + bytes(m.parts.inside) + bytes(m.parts.separator);
+         bytes(m.constraints) + bytes(m.free_bodies) + m.solver.bytes() + bytes(m.parts.begin) + bytes(m.parts.inside) + bytes(m.parts.separator);
 }
 
 }  // namespace cemcd

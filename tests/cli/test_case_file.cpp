@@ -193,12 +193,28 @@ TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
       {"creep_correction", {&SolverSettings::creep_correction, sb::creep_correction}},
       {"extrapolate", {&SolverSettings::extrapolate, sb::extrapolate}},
       {"warm_start", {&SolverSettings::warm_start, sb::warm_start}},
-      {"verlet_margin", {&SolverSettings::verlet_margin, sb::verlet_margin}}};
+      {"verlet_margin", {&SolverSettings::verlet_margin, sb::verlet_margin}},
+      {"velocity_tol", {&SolverSettings::velocity_tol, sb::velocity_tol}},
+      {"proximal_stiffness", {&SolverSettings::proximal_stiffness, sb::proximal_stiffness}}};
   const std::map<std::string, std::pair<int SolverSettings::*, Interval>> integers = {
       {"max_iter", {&SolverSettings::max_iter, sb::max_iter}},
       {"check_every", {&SolverSettings::check_every, sb::check_every}},
-      {"threads", {&SolverSettings::threads, sb::threads}}};
-  const auto keys = cli::KeyRegistry::get().keys_of("solver");
+      {"threads", {&SolverSettings::threads, sb::threads}},
+      {"newton_sweeps", {&SolverSettings::newton_sweeps, sb::newton_sweeps}},
+      {"newton_max_solves", {&SolverSettings::newton_max_solves, sb::newton_max_solves}},
+      {"anderson_depth", {&SolverSettings::anderson_depth, sb::anderson_depth}}};
+  std::vector<const cli::KeySpec*> keys;
+  for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of("solver")) {
+    if (k->type != cli::ValueType::String) {
+      keys.push_back(k);
+      continue;
+    }
+    // The one string key, solver.method: its choices pass, anything else is refused.
+    ASSERT_EQ(k->key, "method") << "a [solver] key this test does not know";
+    for (const std::string& choice : k->choices)
+      EXPECT_EQ(error_of("[solver]\nmethod = \"" + choice + "\"\n" + kMinimal), "(no error)") << choice;
+    EXPECT_NE(error_of("[solver]\nmethod = \"gauss\"\n" + kMinimal), "(no error)");
+  }
   ASSERT_EQ(keys.size(), reals.size() + integers.size()) << "a [solver] key this test does not know";
   int probes = 0;
   for (const cli::KeySpec* k : keys) {

@@ -100,11 +100,34 @@ TEST(cli_checkpoint, WarmStartNeedsVersion8AndTheDefaultWritesVersion7) {
   def.solver.warm_start = 0.9;
   World partial(def);
   const std::string v8 = cli::encode_checkpoint(1, partial.state(), RunBook{});
-  EXPECT_EQ(static_cast<unsigned char>(v8[8]), cli::kCheckpointVersion);
+  EXPECT_EQ(static_cast<unsigned char>(v8[8]), cli::kVersionWithoutMethod);
   EXPECT_EQ(v8.size(), v7.size() + sizeof(double));
   const Checkpoint c = cli::decode_checkpoint(v8);
   EXPECT_EQ(c.world.solver.warm_start, 0.9);
   EXPECT_EQ(cli::encode_checkpoint(1, c.world, c.book), v8);
+}
+
+TEST(cli_checkpoint, SolverMethodNeedsVersion9) {
+  // Only a state whose method settings differ from the defaults needs
+  // version 9; it round-trips field by field.
+  WorldDef def = small_sample();
+  def.solver.method = SolverMethod::Newton;
+  def.solver.velocity_tol = 3e-5;
+  def.solver.proximal_stiffness = 1e7;
+  def.solver.newton_sweeps = 4;
+  def.solver.newton_max_solves = 12;
+  def.solver.anderson_depth = 7;
+  World w(def);
+  const std::string v9 = cli::encode_checkpoint(1, w.state(), RunBook{});
+  EXPECT_EQ(static_cast<unsigned char>(v9[8]), cli::kCheckpointVersion);
+  EXPECT_EQ(cli::kCheckpointVersion, 9u);
+  const SolverSettings s = cli::decode_checkpoint(v9).world.solver;
+  EXPECT_EQ(s.method, SolverMethod::Newton);
+  EXPECT_EQ(s.velocity_tol, 3e-5);
+  EXPECT_EQ(s.proximal_stiffness, 1e7);
+  EXPECT_EQ(s.newton_sweeps, 4);
+  EXPECT_EQ(s.newton_max_solves, 12);
+  EXPECT_EQ(s.anderson_depth, 7);
 }
 
 TEST(cli_checkpoint, DamagedFilesAreRefused) {

@@ -4,9 +4,12 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
+#include "cemcd/accuracy.hpp"
 #include "cemcd/state.hpp"
 #include "cemcd/types.hpp"
 
@@ -27,6 +30,22 @@ struct StepReport {
   int bonds_formed = 0;      // during this step
   int drift_moves = 0;       // moves along a steady drift (solver.extrapolate)
   double drift_sweeps = 0.0; // sweeps of the drift those moves stood for
+  int solves = 0;            // newton: linear solves (one sparse LDL^T back-substitution each)
+  int factorizations = 0;    // newton: sparse LDL^T factorizations
+  // newton, anderson: the solver's estimate of the relative velocity error
+  // (M-norm) it stopped at; nlgs: not estimated (NaN).
+  double velocity_estimate = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Where a step's solve stands, for a benchmark's observer (World::set_solve_observer):
+// the work done so far in this step. The observer may read World::state() (the
+// impulses and velocities of the iterate) but must not change it.
+struct SolveProgress {
+  int sweeps = 0;               // NLGS sweeps (each visits every contact once)
+  int solves = 0;               // linear solves
+  int factorizations = 0;       // sparse factorizations
+  std::int64_t local_solves = 0;// contact updates and local classifications
+  double estimate = std::numeric_limits<double>::quiet_NaN();  // the solver's own error estimate
 };
 
 // A contact as reported to the outside (contacts.csv).
@@ -109,6 +128,11 @@ class World {
   // `sweeps` NLGS sweeps on them, leaving the state unchanged. Returns the
   // number of contact updates done (sweeps x constraints).
   std::int64_t benchmark_sweeps(int sweeps);
+  // Called after every unit of solver work inside step() (empty: none).
+  void set_solve_observer(std::function<void(const SolveProgress&)> observer);
+  // The natural-map residual (cemcd/accuracy.hpp) of the impulses and
+  // velocities now, on the constraints of the step under way or just done.
+  NaturalMapResidual natural_map_residual() const;
   // Bytes held by the state and the solver scratch (vector capacities).
   std::size_t memory_bytes() const;
 

@@ -1,0 +1,456 @@
+// solver.method = "newton" (the method is described in newton.hpp).
+#include "newton.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "../contact_law.hpp"
+#include "../nlgs.hpp"
+#include "solver.hpp"
+
+namespace cemcd::detail {
+namespace {
+
+// The three rows (n, t, r) of H for one contact over its 6 local slots
+// (a: vx, vy, w; b: vx, vy, w); see constraints.hpp for the frame.
+struct Rows {
+  double h[3][6];
+};
+Rows rows_of(const Constraint& c, const SolverBody& A, const SolverBody& B) {
+  const double nx = c.nx, ny = c.ny;
+  return {{{-nx, -ny, 0.0, nx, ny, 0.0},
+           {ny, -nx, -A.r, -ny, nx, -B.r},
+           {0.0, 0.0, 1.0, 0.0, 0.0, -1.0}}};
+}
+
+// Global dof of each local slot of contact c (-1: none).
+void slot_dofs(const NewtonScratch& m, const Constraint& c, int g[6]) {
+  const std::int32_t body[2] = {c.a, c.b};
+  for (int side = 0; side < 2; ++side) {
+    const std::int32_t first = m.first_dof[body[side]];
+    const int n = m.n_dof[body[side]];
+    for (int q = 0; q < 3; ++q) g[3 * side + q] = -1;
+    if (n == 3) {
+      for (int q = 0; q < 3; ++q) g[3 * side + q] = first + q;
+    } else if (n == 1) {
+      g[3 * side + 1] = first;  // a wall moves along y only
+    }
+  }
+}
+
+// The degrees of freedom of the solver bodies; true if they differ from the scratch's.
+bool update_dofs(NewtonScratch& m, const std::vector<SolverBody>& bodies, std::size_t n_disks) {
+  bool changed = m.first_dof.size() != bodies.size();
+  m.first_dof.resize(bodies.size());
+  m.n_dof.resize(bodies.size());
+  int next = 0;
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const SolverBody& b = bodies[k];
+    const int n = k < n_disks ? (b.imx > 0.0 ? 3 : 0) : (b.imy > 0.0 ? 1 : 0);  // walls: the top one's y
+    const std::int32_t first = n > 0 ? next : -1;
+    changed = changed || m.first_dof[k] != first || m.n_dof[k] != n;
+    m.first_dof[k] = first;
+    m.n_dof[k] = static_cast<std::uint8_t>(n);
+    next += n;
+  }
+  changed = changed || m.dofs != next;
+  m.dofs = next;
+  return changed;
+}
+
+std::int64_t pair_key(const Constraint& c) {
+  return c.a < 0 ? -1 : (static_cast<std::int64_t>(c.a) << 32) | static_cast<std::uint32_t>(c.b);
+}
+
+// The index of K's stored entry (row, col), row >= col.
+std::int32_t value_index(const NewtonScratch::Matrix& K, int row, int col) {
+  const int* inner = K.innerIndexPtr();
+  const int* b = inner + K.outerIndexPtr()[col];
+  const int* e = inner + K.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(b, e, row);
+  return (it != e && *it == row) ? static_cast<std::int32_t>(it - inner) : -1;
+}
+
+// Pattern and symbolic factorization: every contact in the solve couples its
+// bodies' dofs, whatever its rows' state (which only changes values).
+void analyze(NewtonScratch& m, const std::vector<Constraint>& cs) {
+  std::vector<Eigen::Triplet<double, int>> t;
+  t.reserve(static_cast<std::size_t>(m.dofs) + 21 * cs.size());
+  for (int d = 0; d < m.dofs; ++d) t.emplace_back(d, d, 1.0);
+  m.pairs.resize(cs.size());
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const Constraint& c = cs[k];
+    m.pairs[k] = pair_key(c);
+    if (c.a < 0) continue;
+    int g[6];
+    slot_dofs(m, c, g);
+    for (int p = 0; p < 6; ++p)
+      for (int q = p; q < 6; ++q)
+        if (g[p] >= 0 && g[q] >= 0) t.emplace_back(std::max(g[p], g[q]), std::min(g[p], g[q]), 1.0);
+  }
+  m.K.resize(m.dofs, m.dofs);
+  m.K.setFromTriplets(t.begin(), t.end());
+  m.K.makeCompressed();
+  m.slot.assign(21 * cs.size(), -1);
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const Constraint& c = cs[k];
+    if (c.a < 0) continue;
+    int g[6];
+    slot_dofs(m, c, g);
+    int s = 0;
+    for (int p = 0; p < 6; ++p)
+      for (int q = p; q < 6; ++q, ++s)
+        if (g[p] >= 0 && g[q] >= 0) m.slot[21 * k + s] = value_index(m.K, std::max(g[p], g[q]), std::min(g[p], g[q]));
+  }
+  m.diag_slot.resize(m.dofs);
+  for (int d = 0; d < m.dofs; ++d) m.diag_slot[d] = value_index(m.K, d, d);
+  m.ldlt.analyzePattern(m.K);
+  m.analyzed = true;
+  m.factorized = false;
+}
+
+void dof_masses(NewtonScratch& m, const std::vector<SolverBody>& bodies) {
+  m.dof_mass.assign(m.dofs, 0.0);
+  for (std::size_t k = 0; k < bodies.size(); ++k) {
+    const std::int32_t f = m.first_dof[k];
+    if (f < 0) continue;
+    const SolverBody& b = bodies[k];
+    if (m.n_dof[k] == 3) {
+      m.dof_mass[f] = 1.0 / b.imx;
+      m.dof_mass[f + 1] = 1.0 / b.imy;
+      m.dof_mass[f + 2] = 1.0 / b.iI;
+    } else {
+      m.dof_mass[f] = 1.0 / b.imy;
+    }
+  }
+}
+
+// K = M + sum over the free rows of D_j h_j h_j^T (D_j = 1 / Gamma_jj), factorized.
+bool factorize(NewtonScratch& m, const SolveInput& in) {
+  const std::vector<SolverBody>& bodies = in.s.disks.solver;
+  const std::vector<double>& gamma = in.scratch.proximal.gamma;
+  double* val = m.K.valuePtr();
+  std::fill(val, val + m.K.nonZeros(), 0.0);
+  for (int d = 0; d < m.dofs; ++d) val[m.diag_slot[d]] += m.dof_mass[d];
+  for (std::size_t k = 0; k < in.cs.size(); ++k) {
+    const Constraint& c = in.cs[k];
+    if (c.a < 0) continue;
+    const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
+    const std::int32_t* slot = &m.slot[21 * k];
+    for (int j = 0; j < 3; ++j) {
+      if (!m.free[3 * k + j]) continue;
+      const double D = 1.0 / gamma[3 * k + j];
+      const double* h = R.h[j];
+      int s = 0;
+      for (int p = 0; p < 6; ++p)
+        for (int q = p; q < 6; ++q, ++s)
+          if (slot[s] >= 0) val[slot[s]] += D * h[p] * h[q];
+    }
+  }
+  m.ldlt.factorize(m.K);
+  m.factorized = m.ldlt.info() == Eigen::Success;
+  m.free_factored = m.free;
+  return m.factorized;
+}
+
+// The box of this Tresca problem, per row: [lo, hi] (hi = +inf for the normal).
+struct Box {
+  double lo, hi;
+};
+Box box_of(const NewtonScratch& m, std::size_t k, int j, const ContactBounds& b) {
+  const double S = m.S_bar[k];
+  if (j == 0) return {-b.fa, HUGE_VAL};
+  const double lim = (j == 1 ? b.mu : b.mur) * S;
+  return {-lim, lim};
+}
+
+// The gradient of the Tresca problem's objective, u~ = u + Gamma (P - P_w),
+// per row (3 per contact), from the present velocities.
+void gradient(NewtonScratch& m, const SolveInput& in) {
+  const std::vector<Contact>& contacts = in.s.contacts;
+  const ProximalProblem& prox = in.scratch.proximal;
+  m.g.assign(3 * in.cs.size(), 0.0);
+  for (std::size_t k = 0; k < in.cs.size(); ++k) {
+    const Constraint& c = in.cs[k];
+    if (c.a < 0) continue;
+    double* u = &m.g[3 * k];
+    local_velocity_of(contacts[k], c, in.s.disks.solver, in.passes.laws, u);
+    for (int j = 0; j < 3; ++j) u[j] += prox.gamma[3 * k + j] * (contacts[k].impulse[j] - prox.warm[3 * k + j]);
+  }
+}
+
+// The objective f(P) = 1/2 |v - v_f|_M^2 + q . P + 1/2 (P - P_w) Gamma (P - P_w)
+// (q: the local velocities at v_f with their biases), at the present
+// impulses and velocities (v = v_f + M^-1 H^T P).
+double objective(const NewtonScratch& m, const SolveInput& in) {
+  const std::vector<Contact>& contacts = in.s.contacts;
+  const ProximalProblem& prox = in.scratch.proximal;
+  double f = 0.5 * velocity_difference_norm2(in.s.disks.solver, in.free_bodies);
+  for (std::size_t k = 0; k < in.cs.size(); ++k) {
+    if (in.cs[k].a < 0) continue;
+    const double* P = contacts[k].impulse;
+    for (int j = 0; j < 3; ++j) {
+      const double d = P[j] - prox.warm[3 * k + j];
+      f += m.q[3 * k + j] * P[j] + 0.5 * prox.gamma[3 * k + j] * d * d;
+    }
+  }
+  return f;
+}
+
+void gather_impulses(const std::vector<Contact>& contacts, std::vector<double>& p) {
+  p.resize(3 * contacts.size());
+  for (std::size_t k = 0; k < contacts.size(); ++k)
+    for (int q = 0; q < 3; ++q) p[3 * k + q] = contacts[k].impulse[q];
+}
+
+// The report's status counts from the final impulses and their boxes.
+void count_statuses(const SolveInput& in, StepReport& rep) {
+  for (std::size_t k = 0; k < in.cs.size(); ++k) {
+    if (in.cs[k].a < 0) continue;
+    const ContactBounds b = contact_bounds(in.s.contacts[k], in.cs[k], in.passes.laws);
+    const double* P = in.s.contacts[k].impulse;
+    const double S = P[0] + b.fa;
+    if (!(S > 1e-12 * (b.fa + std::abs(P[0])))) {
+      ++rep.n_open;
+    } else if (std::abs(P[1]) >= (1.0 - 1e-9) * b.mu * S) {
+      ++rep.n_slide;
+    } else if (b.mur > 0.0 && std::abs(P[2]) >= (1.0 - 1e-9) * b.mur * S) {
+      ++rep.n_roll;
+    } else {
+      ++rep.n_stick;
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t NewtonScratch::bytes() const {
+  auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  // K and its factor: values and indices (Eigen keeps no capacity beyond them).
+  const std::size_t k_bytes = static_cast<std::size_t>(K.nonZeros()) * (sizeof(double) + sizeof(int));
+  return b(first_dof) + b(n_dof) + b(dof_mass) + b(pairs) + b(slot) + b(diag_slot) + b(free) + b(free_factored) +
+         b(rhs) + b(dv) + b(g) + b(q) + b(d) + b(S_bar) + b(p_start) + b(v_start) + 3 * k_bytes;
+}
+
+StepReport solve_newton(const SolveInput& in) {
+  WorldState& s = in.s;
+  const SolverSettings& st = s.solver;
+  StepReport rep;
+  if (in.n_active == 0) {
+    rep.converged = true;
+    rep.velocity_estimate = 0.0;
+    return rep;
+  }
+  if (!in.scratch.newton) in.scratch.newton = std::make_unique<NewtonScratch>();
+  NewtonScratch& m = *in.scratch.newton;
+  std::vector<SolverBody>& bodies = s.disks.solver;
+  std::vector<Contact>& contacts = s.contacts;
+  const SolveLaws& L = in.passes.laws;
+  const std::size_t nc = in.cs.size();
+
+  // The pattern follows the contact list and the bodies' degrees of freedom.
+  bool repattern = update_dofs(m, bodies, s.disks.size()) || !m.analyzed || m.pairs.size() != nc;
+  for (std::size_t k = 0; !repattern && k < nc; ++k) repattern = m.pairs[k] != pair_key(in.cs[k]);
+  if (repattern) analyze(m, in.cs);
+  dof_masses(m, bodies);
+  ProximalProblem& prox = in.scratch.proximal;
+  proximal_begin(prox, in.cs, bodies, st.proximal_stiffness);
+  m.rhs.assign(m.dofs, 0.0);
+  m.dv.assign(m.dofs, 0.0);
+  m.free.assign(3 * nc, 0);
+  m.factorized = false;
+  // q: the local velocities at the free velocities (the objective's linear term).
+  m.q.assign(3 * nc, 0.0);
+  for (std::size_t k = 0; k < nc; ++k)
+    if (in.cs[k].a >= 0) local_velocity_of(contacts[k], in.cs[k], in.free_bodies, L, &m.q[3 * k]);
+
+  SolveProgress progress;
+  auto observe = [&](double estimate) {
+    if (in.observer == nullptr) return;
+    progress.sweeps = rep.iterations;
+    progress.solves = rep.solves;
+    progress.factorizations = rep.factorizations;
+    progress.estimate = estimate;
+    in.observe(progress);
+  };
+  for (int k = 0; k < st.newton_sweeps && rep.iterations < st.max_iter; ++k) {
+    proximal_sweep(prox, contacts, in.cs, bodies, L);
+    ++rep.iterations;
+    progress.local_solves += static_cast<std::int64_t>(in.n_active);
+    observe(HUGE_VAL);
+  }
+
+  double change = HUGE_VAL;  // relative M-norm of the last accepted step's velocity change
+  m.S_bar.assign(nc, 0.0);
+  int outer = 0;
+  while (rep.solves < st.newton_max_solves && outer < st.newton_max_solves) {
+    // Outer: the friction bounds from the present normal impulses (Tresca).
+    double s_moved = 0.0, s_scale = 0.0;
+    for (std::size_t k = 0; k < nc; ++k) {
+      if (in.cs[k].a < 0) continue;
+      const ContactBounds b = contact_bounds(contacts[k], in.cs[k], L);
+      const double S = std::max(contacts[k].impulse[0] + b.fa, 0.0);
+      s_moved = std::max(s_moved, std::abs(S - m.S_bar[k]));
+      s_scale = std::max(s_scale, S);
+      // Half of the change (measured on coh_steady_400: the undamped
+      // bounds oscillate, 0.2 creeps; docs/solver.md).
+      m.S_bar[k] = outer == 0 ? S : m.S_bar[k] + 0.5 * (S - m.S_bar[k]);
+    }
+    // Project into the new boxes (the friction bound may have shrunk).
+    for (std::size_t k = 0; k < nc; ++k) {
+      if (in.cs[k].a < 0) continue;
+      const ContactBounds b = contact_bounds(contacts[k], in.cs[k], L);
+      for (int j = 1; j < 3; ++j) {
+        const Box bx = box_of(m, k, j, b);
+        contacts[k].impulse[j] = std::clamp(contacts[k].impulse[j], bx.lo, bx.hi);
+      }
+    }
+    in.rebuild_velocities();
+    if (outer > 0 && s_moved <= 1e-12 * s_scale && change <= st.velocity_tol) {
+      rep.converged = true;
+      break;
+    }
+    ++outer;
+    // Inner: projected Newton (Bertsekas) on the strictly convex box QP.
+    for (int inner = 0; inner < 50 && rep.solves < st.newton_max_solves; ++inner) {
+      gradient(m, in);
+      // The epsilon-active set: rows at (within eps of) a bound with the gradient pushing out.
+      double w = 0.0, p_mean = 0.0;
+      std::size_t n_loaded = 0;
+      for (std::size_t k = 0; k < nc; ++k) {
+        if (in.cs[k].a < 0) continue;
+        const ContactBounds b = contact_bounds(contacts[k], in.cs[k], L);
+        const SolverBody& A = bodies[in.cs[k].a];
+        const SolverBody& B = bodies[in.cs[k].b];
+        const LocalW W = delassus(A, B, in.cs[k].nx, in.cs[k].ny, A.r, B.r);
+        const double wjj[3] = {W.nn + prox.gamma[3 * k], W.tt + prox.gamma[3 * k + 1], W.rr + prox.gamma[3 * k + 2]};
+        for (int j = 0; j < 3; ++j) {
+          const Box bx = box_of(m, k, j, b);
+          const double P = contacts[k].impulse[j];
+          const double step = wjj[j] > 0.0 ? std::clamp(P - m.g[3 * k + j] / wjj[j], bx.lo, bx.hi) - P : 0.0;
+          w = std::max(w, std::abs(step));
+        }
+        p_mean += std::abs(contacts[k].impulse[0]);
+        ++n_loaded;
+      }
+      p_mean /= std::max<std::size_t>(1, n_loaded);
+      const double eps = std::min(w, 1e-3 * p_mean);
+      for (std::size_t k = 0; k < nc; ++k) {
+        const Constraint& c = in.cs[k];
+        for (int j = 0; j < 3; ++j) m.free[3 * k + j] = 0;
+        if (c.a < 0) continue;
+        const ContactBounds b = contact_bounds(contacts[k], c, L);
+        for (int j = 0; j < 3; ++j) {
+          const Box bx = box_of(m, k, j, b);
+          const double P = contacts[k].impulse[j], gj = m.g[3 * k + j];
+          const bool at_lo = P <= bx.lo + eps && gj > 0.0;
+          const bool at_hi = P >= bx.hi - eps && gj < 0.0;
+          m.free[3 * k + j] = !(at_lo || at_hi || bx.hi <= bx.lo) && prox.gamma[3 * k + j] > 0.0;
+        }
+      }
+      if (w <= 1e-10 * p_mean) {  // this Tresca problem is solved (to round-off: see below)
+        if (inner == 0) change = 0.0;  // ... where the last one ended: no step was needed
+        break;
+      }
+      if (!m.factorized || m.free != m.free_factored) {
+        ++rep.factorizations;
+        if (!factorize(m, in)) break;
+      }
+      // Newton on the free rows: (M + H_F^T D_F H_F) dv = -H_F^T D_F g_F,
+      // d_F = -D_F (g_F + H_F dv); the held rows do not move.
+      std::fill(m.rhs.begin(), m.rhs.end(), 0.0);
+      for (std::size_t k = 0; k < nc; ++k) {
+        const Constraint& c = in.cs[k];
+        if (c.a < 0) continue;
+        const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
+        int g[6];
+        slot_dofs(m, c, g);
+        for (int j = 0; j < 3; ++j) {
+          if (!m.free[3 * k + j]) continue;
+          const double f = -m.g[3 * k + j] / prox.gamma[3 * k + j];
+          for (int p = 0; p < 6; ++p)
+            if (g[p] >= 0) m.rhs[g[p]] += R.h[j][p] * f;
+        }
+      }
+      Eigen::Map<const Eigen::VectorXd> rhs(m.rhs.data(), m.dofs);
+      Eigen::Map<Eigen::VectorXd> dv(m.dv.data(), m.dofs);
+      dv = m.ldlt.solve(rhs);
+      ++rep.solves;
+      m.d.assign(3 * nc, 0.0);
+      for (std::size_t k = 0; k < nc; ++k) {
+        const Constraint& c = in.cs[k];
+        if (c.a < 0) continue;
+        const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
+        int g[6];
+        slot_dofs(m, c, g);
+        for (int j = 0; j < 3; ++j) {
+          if (!m.free[3 * k + j]) {
+            // An (epsilon-)active row moves down its scaled gradient onto its bound (Bertsekas).
+            const SolverBody& A = bodies[c.a];
+            const SolverBody& B = bodies[c.b];
+            const LocalW W = delassus(A, B, c.nx, c.ny, A.r, B.r);
+            const double wjj = (j == 0 ? W.nn : j == 1 ? W.tt : W.rr) + prox.gamma[3 * k + j];
+            m.d[3 * k + j] = wjj > 0.0 ? -m.g[3 * k + j] / wjj : 0.0;
+            continue;
+          }
+          double hdv = 0.0;
+          for (int p = 0; p < 6; ++p)
+            if (g[p] >= 0) hdv += R.h[j][p] * m.dv[g[p]];
+          m.d[3 * k + j] = -(m.g[3 * k + j] + hdv) / prox.gamma[3 * k + j];
+        }
+      }
+      // Armijo along the projected arc P(theta) = proj(P + theta d).
+      const double f0 = objective(m, in);
+      gather_impulses(contacts, m.p_start);
+      m.v_start = bodies;
+      double theta = 1.0;
+      bool accepted = false;
+      for (int trial = 0; trial < 30; ++trial, theta *= 0.5) {
+        double descent = 0.0;
+        for (std::size_t k = 0; k < nc; ++k) {
+          if (in.cs[k].a < 0) continue;
+          const ContactBounds b = contact_bounds(contacts[k], in.cs[k], L);
+          for (int j = 0; j < 3; ++j) {
+            const Box bx = box_of(m, k, j, b);
+            const double p0 = m.p_start[3 * k + j];
+            const double p = std::clamp(p0 + theta * m.d[3 * k + j], bx.lo, bx.hi);
+            contacts[k].impulse[j] = p;
+            descent += m.g[3 * k + j] * (p - p0);
+          }
+        }
+        in.rebuild_velocities();
+        const double f1 = objective(m, in);
+        progress.local_solves += static_cast<std::int64_t>(in.n_active);
+        if (f1 - f0 <= 1e-4 * descent) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) {
+        // No decrease the objective's round-off can see (its terms are ~
+        // 1e16 times the decrease of a step of ~1e-8 of the mean impulse):
+        // back to the start of the search, which is then the solution.
+        for (std::size_t k = 0; k < nc; ++k)
+          for (int q = 0; q < 3; ++q) contacts[k].impulse[q] = m.p_start[3 * k + q];
+        bodies = m.v_start;
+        if (w <= 1e-8 * p_mean && inner == 0) change = 0.0;
+        break;
+      }
+      const double n2 = velocity_scale2(bodies, in.free_bodies);
+      const double d2 = velocity_difference_norm2(bodies, m.v_start);
+      change = n2 > 0.0 ? std::sqrt(d2 / n2) : std::sqrt(d2);
+      observe(change);
+      // A step cut a thousand times is round-off's, not Newton's: the QP is
+      // solved as far as double precision can tell.
+      if (theta < 1e-3) break;
+    }
+  }
+  rep.velocity_estimate = rep.converged ? change : HUGE_VAL;
+  const NaturalMapResidual r = natural_map(&prox, contacts, in.cs, bodies, L);
+  rep.residual_qm = r.rms;
+  rep.residual_max = r.max;
+  count_statuses(in, rep);
+  return rep;
+}
+
+}  // namespace cemcd::detail

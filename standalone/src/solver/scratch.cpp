@@ -1,0 +1,16 @@
+// SolverScratch: what the methods keep between steps (solver.hpp).
+#include "anderson.hpp"
+#include "newton.hpp"
+#include "solver.hpp"
+
+namespace cemcd::detail {
+
+SolverScratch::SolverScratch() = default;
+SolverScratch::~SolverScratch() = default;
+
+std::size_t SolverScratch::bytes() const {
+  return drift.x.capacity() * sizeof(double) + drift.d_prev.capacity() * sizeof(double) +
+         (newton ? newton->bytes() : 0) + (anderson ? anderson->bytes() : 0);
+}
+
+}  // namespace cemcd::detail
