@@ -7,6 +7,9 @@
 # fixture is the final checkpoint of its run: `cemcd bench --state` solves
 # the step that follows it. The same binary gives the same bytes (the runs
 # pin their solver settings). Work folders go to WORK.
+# At 10,000 disks the cohesionless shear to gamma 0.3 runs at tol 1e-4 /
+# tol_max 1e-2 (about 20 min instead of ~3 h at the studies' 1e-5; the
+# fixture is a state of that run, and its reference is computed from it).
 #   scripts/solver/make_fixtures.sh [BUILD] [N ...]      (default: build, 400 2500)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -38,7 +41,9 @@ for n in "${sizes[@]}"; do
   done
   for f in cem_peak cem_break coh_steady; do
     mat="${f%%_*}"
-    run "$w/$f" "$cases/$f.toml" --set "sample.from=$w/sample_$mat"
+    loose=()
+    [ "$f" = coh_steady ] && [ "$n" -ge 10000 ] && loose=(--set solver.tol=1e-4 --set solver.tol_max=1e-2)
+    run "$w/$f" "$cases/$f.toml" --set "sample.from=$w/sample_$mat" "${loose[@]}"
     mkdir -p "$dest/${f}_$n"
     cp "$w/$f/checkpoint.bin" "$dest/${f}_$n/state.bin"
   done

@@ -179,7 +179,6 @@ nlohmann::ordered_json settings_json(const SolverSettings& s) {
   j["proximal_stiffness"] = s.proximal_stiffness;
   j["newton_sweeps"] = s.newton_sweeps;
   j["newton_max_solves"] = s.newton_max_solves;
-  j["anderson_depth"] = s.anderson_depth;
   return j;
 }
 
@@ -270,34 +269,13 @@ nlohmann::ordered_json report_json(const StepReport& r) {
   return j;
 }
 
-int make_reference(const fs::path& dir, const WorldState& state, const BenchStateOptions& o) {
-  // A: newton from the warm start, tight; B: another path to the same solution.
-  SolverSettings a = state.solver;
-  a.method = SolverMethod::Newton;
-  a.velocity_tol = 1e-14;
-  a.newton_max_solves = 400;
-  a.proximal_stiffness = 1e10;
-  a.max_iter = 1000000;
-  a.tol = 1e-14;
-  a.tol_max = 1e-12;
-  if (o.reference_method == "nlgs") {
-    a.method = SolverMethod::Nlgs;
-    a.extrapolate = 0.0;
-    a.max_iter = o.reference_sweeps;
-    a.check_every = 100;
-  }
-  a = with_overrides(a, o.sets);
+int make_reference(const fs::path& dir, const WorldState& state, const SolverSettings& a,
+                   const BenchStateOptions& o) {
+  // A: the given method and settings from the step's warm start; B: the same
+  // from zero impulses, another path to the solution (it is unique for the
+  // proximal problem; the rigid one is not, docs/solver.md).
   SolverSettings b = a;
-  if (o.reference_check == "nlgs") {
-    b.method = SolverMethod::Nlgs;
-    b.extrapolate = 0.0;
-    b.max_iter = o.reference_sweeps;
-    b.check_every = 100;
-  } else {
-    b.proximal_stiffness = 1e7;  // newton from zero impulses, another proximal stiffness
-    b.warm_start = 0.0;
-    b.newton_sweeps = 20;
-  }
+  b.warm_start = 0.0;
   const Measured ra = measure_step(state, a, nullptr, o.record_ratio);
   const Measured rb = measure_step(state, b, nullptr, o.record_ratio);
   const double agree = relative_velocity_error(rb.bodies, ra.bodies);
@@ -369,18 +347,18 @@ int run_bench_state(const BenchStateOptions& o) {
   const fs::path dir = o.state;
   WorldState state = load_state(dir);
   perturb_positions(state, o.perturb);
-  if (o.make_reference) return make_reference(dir, state, o);
   SolverSettings solver = state.solver;
   if (!o.method.empty()) {
     bool found = false;
-    for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::Anderson, SolverMethod::ProximalNlgs})
+    for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs})
       if (o.method == method_name(m)) {
         solver.method = m;
         found = true;
       }
-    if (!found) throw InputError("--method", "got '" + o.method + "', expected nlgs, newton or anderson");
+    if (!found) throw InputError("--method", "got '" + o.method + "', expected nlgs, nlgs_proximal or newton");
   }
   solver = with_overrides(solver, o.sets);
+  if (o.make_reference) return make_reference(dir, state, solver, o);
   std::optional<Reference> ref;
   if (fs::exists(dir / "reference.bin")) ref = decode_reference(read_file(dir / "reference.bin"), "reference.bin");
   if (ref && ref->bodies.size() != state.disks.solver.size())

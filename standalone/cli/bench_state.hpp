@@ -11,10 +11,7 @@ struct BenchStateOptions {
   std::string state;                   // folder with state.bin (or checkpoint.bin) and reference.bin
   std::string method;                  // solver.method; empty: the state's own
   std::vector<std::string> sets;       // solver.KEY=VALUE overrides
-  bool make_reference = false;         // solve to a natural-map residual <= 1e-10 twice, write reference.bin
-  std::string reference_check = "newton-cold";  // the second method of --make-reference: newton-cold | nlgs
-  std::string reference_method = "newton";       // the first method of --make-reference: newton | nlgs
-  int reference_sweeps = 2000000;      // nlgs check: sweeps at most
+  bool make_reference = false;         // solve twice (warm start, zero start) with method and sets, write reference.bin
   double record_ratio = 1.05;          // records at sweep counts growing by this ratio (and every solve)
   bool force_reference = false;       // --make-reference: write it even if the checks fail (diagnostics)
   bool keep_records = false;          // --make-reference: print both solves' records

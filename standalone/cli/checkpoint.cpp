@@ -30,7 +30,7 @@ static_assert(sizeof(Vec2) == 16);
 static_assert(sizeof(Wall) == 48);
 static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 112);
+static_assert(sizeof(SolverSettings) == 104);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
@@ -63,7 +63,6 @@ template <class A> void fields(A& a, SolverSettings& s) {
   if (a.version() >= 8) a(s.warm_start);   // versions 4-7: full warm start (1)
   if (a.version() >= 9) {                  // versions 4-8: nlgs (and the other defaults)
     a(s.method); a(s.velocity_tol); a(s.proximal_stiffness); a(s.newton_sweeps); a(s.newton_max_solves);
-    a(s.anderson_depth);
   }
 }
 template <class A> void fields(A& a, SolverBody& b) {
@@ -195,8 +194,7 @@ std::uint32_t oldest_version_for(const SolverSettings& solver) {
   const bool method_default = solver.method == d.method && solver.velocity_tol == d.velocity_tol &&
                               solver.proximal_stiffness == d.proximal_stiffness &&
                               solver.newton_sweeps == d.newton_sweeps &&
-                              solver.newton_max_solves == d.newton_max_solves &&
-                              solver.anderson_depth == d.anderson_depth;
+                              solver.newton_max_solves == d.newton_max_solves;
   if (!method_default) return kCheckpointVersion;
   return solver.warm_start == 1.0 ? kVersionWithoutWarmStart : kVersionWithoutMethod;
 }

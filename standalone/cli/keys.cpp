@@ -225,22 +225,22 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        " depend on n, not on the machine; README: Solver settings)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.threads = small_integer(v); }});
   add({"solver", "method", T::String, "-", method_name(solver.method), false, any_value(),
-       {method_name(SolverMethod::Nlgs), method_name(SolverMethod::Newton), method_name(SolverMethod::Anderson),
-        method_name(SolverMethod::ProximalNlgs)}, {},
-       "how the contact impulses of a step are solved: nlgs (sweeps to tol / tol_max), newton (active-set "
-       "Newton with a sparse LDL^T, to velocity_tol), anderson (accelerated sweeps; docs/solver.md)",
+       {method_name(SolverMethod::Nlgs), method_name(SolverMethod::ProximalNlgs), method_name(SolverMethod::Newton)}, {},
+       "how the contact impulses of a step are solved: nlgs (sweeps of the rigid law to tol / tol_max), "
+       "nlgs_proximal (sweeps of the proximal law to tol / tol_max on its natural-map residual), newton "
+       "(experimental: projected Newton with a sparse LDL^T, to velocity_tol); docs/solver.md",
        [](CaseDef& c, std::size_t, const KeyValue& v) {
-         for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::Anderson, SolverMethod::ProximalNlgs})
+         for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs})
            if (text(v) == method_name(m)) c.world.solver.method = m;
        }});
   add({"solver", "velocity_tol", T::Number, "dimensionless", show(solver.velocity_tol), false,
        solver_bounds::velocity_tol, {}, {},
-       "newton, anderson: stop once the estimated velocity error (M-norm of the last correction / of the "
+       "newton: stop once the estimated velocity error (M-norm of the last correction / of the "
        "velocities) is below this",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.velocity_tol = number(v); }});
   add({"solver", "proximal_stiffness", T::Number, "dimensionless", show(solver.proximal_stiffness), false,
        solver_bounds::proximal_stiffness, {}, {},
-       "newton, anderson: the proximal problem's contact stiffness, x 1 / (W_jj dt^2): a contact takes its impulse "
+       "newton, nlgs_proximal: the proximal problem's contact stiffness, x 1 / (W_jj dt^2): a contact takes its impulse "
        "change over a step as a spring; larger is closer to rigid (docs/solver.md)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.proximal_stiffness = number(v); }});
   add({"solver", "newton_sweeps", T::Integer, "sweeps", show(solver.newton_sweeps), false,
@@ -248,11 +248,8 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.newton_sweeps = small_integer(v); }});
   add({"solver", "newton_max_solves", T::Integer, "solves", show(solver.newton_max_solves), false,
        solver_bounds::newton_max_solves, {}, {},
-       "newton: linear solves per step at most (then NLGS sweeps to tol / tol_max or max_iter)",
+       "newton: linear solves per step at most",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.newton_max_solves = small_integer(v); }});
-  add({"solver", "anderson_depth", T::Integer, "iterates", show(solver.anderson_depth), false,
-       solver_bounds::anderson_depth, {}, {}, "anderson: differences of past sweeps kept",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.anderson_depth = small_integer(v); }});
   add({"solver", "verlet_margin", T::Number, "dimensionless", show(solver.verlet_margin), false,
        solver_bounds::verlet_margin, {}, {}, "neighbour-list margin / smallest diameter",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.verlet_margin = number(v); }});

@@ -134,34 +134,18 @@ int main(int argc, char** argv) {
       "work-precision benchmark: one step from DIR/state.bin (or checkpoint.bin), measured against "
       "DIR/reference.bin after every sweep and solve");
   disks_option->excludes(state_option);
-  bench->add_option("--method", state_options.method, "--state: solver.method (nlgs | newton | anderson)")
+  bench->add_option("--method", state_options.method, "--state: solver.method (nlgs | nlgs_proximal | newton)")
       ->needs(state_option);
   bench->add_option("--set", state_options.sets, "--state: override a solver setting, solver.KEY=VALUE (repeatable)")
       ->needs(state_option);
   bench->add_flag("--make-reference", state_options.make_reference,
-                  "--state: solve the step by two methods to a natural-map residual <= 1e-10, check that their "
-                  "velocities agree to 1e-8, write DIR/reference.bin and reference.json")
+                  "--state: solve the step twice with --method and --set, from its warm start and from zero "
+                  "impulses; if both reach a natural-map residual <= 1e-10 and their velocities agree to 1e-8, "
+                  "write DIR/reference.bin and reference.json")
       ->needs(state_option);
-  bench->add_option("--reference-check", state_options.reference_check,
-                    "--make-reference: the second method, newton-cold (from zero impulses) or nlgs")
-      ->check(CLI::IsMember({"newton-cold", "nlgs"}));
   bench->add_flag("--force-reference", state_options.force_reference,
-                  "--make-reference: write the reference even if the checks fail (diagnostics; reference.json says so)");
-  bench->add_option("--perturb", state_options.perturb,
-                    "--state: first move every free disk by this fraction of its radius, in a pseudo-random "
-                    "direction (how much the step's solution depends on its data)")
-      ->check(CLI::Range(0.0, 1e-2));
-  bench->add_option("--state-steps", state_options.steps,
-                    "--state: steps run from the state (only the first is measured; the final velocities are "
-                    "those --dump-velocities prints)")
-      ->check(CLI::Range(1, 1000000));
-  bench->add_flag("--dump-velocities", state_options.dump_velocities,
-                  "--state: print every solver body's velocities beside the reference's (JSON)");
+                  "--make-reference: write the reference even if the checks fail (reference.json says so)");
   bench->add_flag("--reference-records", state_options.keep_records, "--make-reference: print both solves' records");
-  bench->add_option("--reference-method", state_options.reference_method,
-                    "--make-reference: the first method, newton or nlgs")
-      ->check(CLI::IsMember({"newton", "nlgs"}));
-  bench->add_option("--reference-sweeps", state_options.reference_sweeps, "--reference-check nlgs: sweeps at most");
   bench->add_option("--record-ratio", state_options.record_ratio,
                     "--state: records at sweep counts growing by this ratio (and after every solve)")
       ->check(CLI::Range(1.0, 1e9));

@@ -66,9 +66,8 @@ void check_solver(const SolverSettings& s) {
   integer("solver.threads", s.threads, sb::threads, "a number of NLGS threads " + sb::threads.text());
   require_in("solver.verlet_margin", s.verlet_margin, sb::verlet_margin,
              "a margin / smallest diameter " + sb::verlet_margin.text());
-  require(s.method == SolverMethod::Nlgs || s.method == SolverMethod::Newton || s.method == SolverMethod::Anderson ||
-              s.method == SolverMethod::ProximalNlgs,
-          "solver.method", "expected nlgs, newton, anderson or nlgs_proximal");
+  require(s.method == SolverMethod::Nlgs || s.method == SolverMethod::Newton || s.method == SolverMethod::ProximalNlgs,
+          "solver.method", "expected nlgs, nlgs_proximal or newton");
   require_in("solver.velocity_tol", s.velocity_tol, sb::velocity_tol,
              "a relative velocity error " + sb::velocity_tol.text());
   require_in("solver.proximal_stiffness", s.proximal_stiffness, sb::proximal_stiffness,
@@ -76,8 +75,6 @@ void check_solver(const SolverSettings& s) {
   integer("solver.newton_sweeps", s.newton_sweeps, sb::newton_sweeps, "a number of sweeps " + sb::newton_sweeps.text());
   integer("solver.newton_max_solves", s.newton_max_solves, sb::newton_max_solves,
           "a number of solves " + sb::newton_max_solves.text());
-  integer("solver.anderson_depth", s.anderson_depth, sb::anderson_depth,
-          "a number of iterates " + sb::anderson_depth.text());
 }
 
 void check_definition(const WorldDef& def) {

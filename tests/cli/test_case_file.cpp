@@ -201,8 +201,7 @@ TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
       {"check_every", {&SolverSettings::check_every, sb::check_every}},
       {"threads", {&SolverSettings::threads, sb::threads}},
       {"newton_sweeps", {&SolverSettings::newton_sweeps, sb::newton_sweeps}},
-      {"newton_max_solves", {&SolverSettings::newton_max_solves, sb::newton_max_solves}},
-      {"anderson_depth", {&SolverSettings::anderson_depth, sb::anderson_depth}}};
+      {"newton_max_solves", {&SolverSettings::newton_max_solves, sb::newton_max_solves}}};
   std::vector<const cli::KeySpec*> keys;
   for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of("solver")) {
     if (k->type != cli::ValueType::String) {

@@ -116,7 +116,6 @@ TEST(cli_checkpoint, SolverMethodNeedsVersion9) {
   def.solver.proximal_stiffness = 1e7;
   def.solver.newton_sweeps = 4;
   def.solver.newton_max_solves = 12;
-  def.solver.anderson_depth = 7;
   World w(def);
   const std::string v9 = cli::encode_checkpoint(1, w.state(), RunBook{});
   EXPECT_EQ(static_cast<unsigned char>(v9[8]), cli::kCheckpointVersion);
@@ -127,7 +126,6 @@ TEST(cli_checkpoint, SolverMethodNeedsVersion9) {
   EXPECT_EQ(s.proximal_stiffness, 1e7);
   EXPECT_EQ(s.newton_sweeps, 4);
   EXPECT_EQ(s.newton_max_solves, 12);
-  EXPECT_EQ(s.anderson_depth, 7);
 }
 
 TEST(cli_checkpoint, DamagedFilesAreRefused) {

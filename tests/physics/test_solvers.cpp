@@ -52,7 +52,7 @@ TEST(Solvers, EveryMethodCarriesTheWeightOfAStack) {
     World world(def);
     for (int k = 0; k < 20; ++k) {
       const StepReport r = world.step();
-      EXPECT_TRUE(r.converged);
+      EXPECT_TRUE(r.converged) << "step " << k << " solves " << r.solves << " residual " << r.residual_qm;
     }
     const double g = 9.81, rho = def.density;
     const double m[3] = {disk_mass(rho, 0.006), disk_mass(rho, 0.004), disk_mass(rho, 0.005)};
@@ -97,7 +97,9 @@ TEST(Solvers, HyperstaticBondedColumnHoldsItsWeight) {
     // self-stress (docs/solver.md), while what the load determines is right.
     for (int k = 0; k < 20; ++k) {
       const bool converged = world.step().converged;
-      if (method == SolverMethod::Newton) EXPECT_TRUE(converged);
+      if (method == SolverMethod::Newton) {
+        EXPECT_TRUE(converged);
+      }
     }
     const auto cs = world.contacts();
     const ContactView* bottom = find_contact(cs, 0, kBottomWall);
@@ -131,15 +133,21 @@ TEST(Solvers, WedgedDiskEndsAtRestUnderASelfStress) {
     World world(def);
     for (int k = 0; k < 10; ++k) {
       const bool converged = world.step().converged;  // as in the column above
-      if (method == SolverMethod::Newton) EXPECT_TRUE(converged);
+      if (method == SolverMethod::Newton) {
+        EXPECT_TRUE(converged);
+      }
     }
     const auto cs = world.contacts();
     const ContactView* cr = find_contact(cs, 0, 1);
     const ContactView* cl = find_contact(cs, 0, 2);
     const double fr = cr ? cr->fn : 0.0, fl = cl ? cl->fn : 0.0;
     EXPECT_NEAR(fr, fl, 1e-9 * (1.0 + std::abs(fr)));
-    if (cr) EXPECT_NEAR(cr->ft, 0.0, 1e-12);
-    if (cl) EXPECT_NEAR(cl->ft, 0.0, 1e-12);
+    if (cr) {
+      EXPECT_NEAR(cr->ft, 0.0, 1e-12);
+    }
+    if (cl) {
+      EXPECT_NEAR(cl->ft, 0.0, 1e-12);
+    }
     EXPECT_NEAR(world.disks()[0].vx, 0.0, 1e-12);
     EXPECT_NEAR(world.disks()[0].vy, 0.0, 1e-12);
     EXPECT_NEAR(world.disks()[0].w, 0.0, 1e-9);

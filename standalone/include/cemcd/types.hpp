@@ -86,7 +86,6 @@ inline constexpr Interval omega = positive();
 enum class SolverMethod : std::uint8_t {
   Nlgs,      // nonlinear Gauss-Seidel sweeps until tol / tol_max (the paper's method)
   Newton,    // active-set Newton: NLGS sweeps guess the statuses, a sparse LDL^T solve does the rest
-  Anderson,  // Anderson acceleration of the NLGS map (depth anderson_depth)
   ProximalNlgs,  // NLGS sweeps on the proximal problem, to tol / tol_max on its natural-map residual
 };
 
@@ -122,18 +121,17 @@ struct SolverSettings {
   // same n on any machine or number of cores. In [1, kMaxSolverThreads].
   int threads = 1;
   SolverMethod method = SolverMethod::Nlgs;  // solver.method
-  // newton, anderson: stop once the solver's estimate of the velocity error
+  // newton: stop once the solver's estimate of the velocity error
   // (M-norm of the last correction / M-norm of the velocities) is below
   // this. Dimensionless.
   double velocity_tol = 1e-4;
-  // newton, anderson: they solve the step's proximal problem (src/solver/
+  // newton, nlgs_proximal: they solve the step's proximal problem (src/solver/
   // proximal.hpp): each contact takes its impulse change over the step as a
   // spring of stiffness proximal_stiffness / (W_jj dt^2); larger is closer
   // to rigid (the rigid problem is ill-posed: docs/solver.md). Dimensionless.
   double proximal_stiffness = 1e6;
   int newton_sweeps = 2;      // newton: NLGS sweeps before each status guess, sweeps
-  int newton_max_solves = 40; // newton: linear solves per step at most (then NLGS to max_iter), solves
-  int anderson_depth = 5;     // anderson: differences kept, iterates
+  int newton_max_solves = 40; // newton: linear solves per step at most, solves
 };
 inline constexpr int kMaxSolverThreads = 64;  // bound of SolverSettings::threads
 
@@ -156,7 +154,6 @@ inline constexpr Interval velocity_tol = positive();
 inline constexpr Interval proximal_stiffness = at_least(1.0);  // 1: W doubled
 inline constexpr Interval newton_sweeps = at_least(0);      // sweeps
 inline constexpr Interval newton_max_solves = at_least(1);  // solves
-inline constexpr Interval anderson_depth = between(1.0, 50.0);
 }  // namespace solver_bounds
 
 // The names of solver.method, in SolverMethod order.
@@ -164,7 +161,6 @@ inline const char* method_name(SolverMethod m) {
   switch (m) {
     case SolverMethod::Nlgs: return "nlgs";
     case SolverMethod::Newton: return "newton";
-    case SolverMethod::Anderson: return "anderson";
     case SolverMethod::ProximalNlgs: return "nlgs_proximal";
   }
   return "?";

@@ -32,8 +32,11 @@ struct StepReport {
   double drift_sweeps = 0.0; // sweeps of the drift those moves stood for
   int solves = 0;            // newton: linear solves (one sparse LDL^T back-substitution each)
   int factorizations = 0;    // newton: sparse LDL^T factorizations
-  // newton, anderson: the solver's estimate of the relative velocity error
-  // (M-norm) it stopped at; nlgs: not estimated (NaN).
+  // The solver's estimate of the relative velocity error (M-norm) it
+  // stopped at: newton, its last step's change; nlgs, the geometric tail
+  // change x q / (1 - q) of the velocity change per sweep between its last
+  // checks (q their ratio; infinite when they do not shrink). Reported, not
+  // nlgs's stopping rule.
   double velocity_estimate = std::numeric_limits<double>::quiet_NaN();
 };
 

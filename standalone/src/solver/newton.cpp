@@ -157,8 +157,8 @@ bool factorize(NewtonScratch& m, const SolveInput& in) {
 struct Box {
   double lo, hi;
 };
-Box box_of(const NewtonScratch& m, std::size_t k, int j, const ContactBounds& b) {
-  const double S = m.S_bar[k];
+Box box_of(const NewtonScratch& m, std::size_t k, int j, const ContactBounds& b, const double* S_of = nullptr) {
+  const double S = S_of != nullptr ? S_of[k] : m.S_bar[k];
   if (j == 0) return {-b.fa, HUGE_VAL};
   const double lim = (j == 1 ? b.mu : b.mur) * S;
   return {-lim, lim};
@@ -195,6 +195,36 @@ double objective(const NewtonScratch& m, const SolveInput& in) {
     }
   }
   return f;
+}
+
+// The largest projected-gradient step of the proximal problem itself (the
+// friction bounds from the present S) and the mean normal impulse: zero
+// exactly at its solution.
+std::pair<double, double> coulomb_step(NewtonScratch& m, const SolveInput& in) {
+  const std::vector<Contact>& contacts = in.s.contacts;
+  const std::vector<SolverBody>& bodies = in.s.disks.solver;
+  const ProximalProblem& prox = in.scratch.proximal;
+  const std::size_t nc = in.cs.size();
+  gradient(m, in);
+  std::vector<double> S(nc, 0.0);
+  double w = 0.0, p_sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < nc; ++k) {
+    const Constraint& c = in.cs[k];
+    if (c.a < 0) continue;
+    const ContactBounds b = contact_bounds(contacts[k], c, in.passes.laws);
+    S[k] = std::max(contacts[k].impulse[0] + b.fa, 0.0);
+    const LocalW W = delassus(bodies[c.a], bodies[c.b], c.nx, c.ny, bodies[c.a].r, bodies[c.b].r);
+    const double wjj[3] = {W.nn + prox.gamma[3 * k], W.tt + prox.gamma[3 * k + 1], W.rr + prox.gamma[3 * k + 2]};
+    for (int j = 0; j < 3; ++j) {
+      const Box bx = box_of(m, k, j, b, S.data());
+      const double P = contacts[k].impulse[j];
+      if (wjj[j] > 0.0) w = std::max(w, std::abs(std::clamp(P - m.g[3 * k + j] / wjj[j], bx.lo, bx.hi) - P));
+    }
+    p_sum += std::abs(contacts[k].impulse[0]);
+    ++n;
+  }
+  return {w, p_sum / static_cast<double>(std::max<std::size_t>(1, n))};
 }
 
 void gather_impulses(const std::vector<Contact>& contacts, std::vector<double>& p) {
@@ -306,9 +336,12 @@ StepReport solve_newton(const SolveInput& in) {
       }
     }
     in.rebuild_velocities();
-    if (outer > 0 && s_moved <= 1e-12 * s_scale && change <= st.velocity_tol) {
-      rep.converged = true;
-      break;
+    if (outer > 0) {
+      const auto [w, p_mean] = coulomb_step(m, in);
+      if (w <= 1e-10 * p_mean || (s_moved <= 1e-12 * s_scale && change <= st.velocity_tol)) {
+        rep.converged = true;
+        break;
+      }
     }
     ++outer;
     // Inner: projected Newton (Bertsekas) on the strictly convex box QP.

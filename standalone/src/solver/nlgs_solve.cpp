@@ -44,19 +44,37 @@ StepReport solve_nlgs(const SolveInput& in) {
   if (in.n_active == 0) rep.converged = true;
   if (follow) drift_begin(drift, s.contacts.size());
   SolveProgress progress;
+  // The velocities at the last check: the change between two checks, per
+  // sweep, and its ratio to the change before (q, the contraction per
+  // sweep) give the error estimate of the geometric tail, change x q / (1 - q).
+  // Reported only (velocity_estimate); the stopping rule stays tol / tol_max.
+  std::vector<SolverBody>& at_check = in.scratch.nlgs_at_check;
+  at_check = s.disks.solver;
+  int last_check = 0;
+  double per_sweep_before = -1.0;
   while (!rep.converged && rep.iterations < st.max_iter) {
     passes.sweep();
     ++rep.iterations;
-    if (in.observer != nullptr) {
-      progress.sweeps = rep.iterations;
-      progress.local_solves += static_cast<std::int64_t>(in.n_active);
-      progress.estimate = rep.residual_qm;
-      in.observe(progress);
-    }
     if (rep.iterations == 1 || rep.iterations % st.check_every == 0 || rep.iterations == st.max_iter) {
       const Residual r = passes.check();
       record_check(r, rep);
       rep.converged = r.qm <= st.tol && r.max <= st.tol_max;
+      const double scale2 = velocity_scale2(s.disks.solver, in.free_bodies);
+      const double change = scale2 > 0.0 ? std::sqrt(velocity_difference_norm2(s.disks.solver, at_check) / scale2) : 0.0;
+      const double per_sweep = change / static_cast<double>(rep.iterations - last_check);
+      if (per_sweep_before > 0.0) {
+        const double q = per_sweep / per_sweep_before;
+        rep.velocity_estimate = q < 1.0 ? per_sweep * q / (1.0 - q) : HUGE_VAL;
+      }
+      per_sweep_before = per_sweep;
+      last_check = rep.iterations;
+      at_check = s.disks.solver;
+    }
+    if (in.observer != nullptr) {
+      progress.sweeps = rep.iterations;
+      progress.local_solves += static_cast<std::int64_t>(in.n_active);
+      progress.estimate = rep.velocity_estimate;
+      in.observe(progress);
     }
     if (follow && !rep.converged &&
         follow_drift(drift, rep.iterations, s.contacts, in.cs, passes.laws, st.extrapolate, passes.parts)) {

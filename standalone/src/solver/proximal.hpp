@@ -1,4 +1,4 @@
-// The step's problem as the methods newton and anderson solve it: one
+// The step's problem as the methods newton and nlgs_proximal solve it: one
 // proximal step from the warm start (docs/solver.md, "The problem solved").
 //
 // Why: the rigid problem of a step is not well posed in a hyperstatic

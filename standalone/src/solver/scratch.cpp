@@ -1,5 +1,4 @@
 // SolverScratch: what the methods keep between steps (solver.hpp).
-#include "anderson.hpp"
 #include "newton.hpp"
 #include "solver.hpp"
 
@@ -10,7 +9,8 @@ SolverScratch::~SolverScratch() = default;
 
 std::size_t SolverScratch::bytes() const {
   return drift.x.capacity() * sizeof(double) + drift.d_prev.capacity() * sizeof(double) +
-         (newton ? newton->bytes() : 0) + (anderson ? anderson->bytes() : 0);
+         nlgs_at_check.capacity() * sizeof(SolverBody) +
+         (newton ? newton->bytes() : 0);
 }
 
 }  // namespace cemcd::detail

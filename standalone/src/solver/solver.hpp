@@ -26,7 +26,6 @@
 namespace cemcd::detail {
 
 struct NewtonScratch;  // solver/newton.cpp: the sparse factorization kept between steps
-struct AndersonScratch;
 
 // What a method keeps between steps (scratch: never saved; a resumed run
 // rebuilds it, so it must not change the bits of a step: see each method).
@@ -34,9 +33,9 @@ struct SolverScratch {
   SolverScratch();
   ~SolverScratch();
   DriftState drift;                          // nlgs with solver.extrapolate > 0
-  ProximalProblem proximal;                  // newton, anderson: this step's proximal problem
+  std::vector<SolverBody> nlgs_at_check;     // nlgs: the velocities at its last convergence check
+  ProximalProblem proximal;                  // newton, nlgs_proximal: this step's proximal problem
   std::unique_ptr<NewtonScratch> newton;     // newton
-  std::unique_ptr<AndersonScratch> anderson; // anderson
   std::size_t bytes() const;
 };
 
@@ -61,13 +60,11 @@ struct SolveInput {
 
 StepReport solve_nlgs(const SolveInput& in);
 StepReport solve_newton(const SolveInput& in);
-StepReport solve_anderson(const SolveInput& in);
 StepReport solve_proximal_nlgs(const SolveInput& in);
 
 inline StepReport solve(const SolveInput& in) {
   switch (in.s.solver.method) {
     case SolverMethod::Newton: return solve_newton(in);
-    case SolverMethod::Anderson: return solve_anderson(in);
     case SolverMethod::ProximalNlgs: return solve_proximal_nlgs(in);
     case SolverMethod::Nlgs: break;
   }
