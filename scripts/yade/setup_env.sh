@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Idempotent set-up of the Debian 13 (trixie) chroot used to build and run
 # cemcd's YADE plugin against Debian's packaged YADE 2025.2.0 and the
-# matching upstream headers (see shared/YADE.md for why this route).
+# matching upstream headers (docs/yade.md says why this route).
 #
 #   scripts/yade/setup_env.sh            # CEMCD_YADE_ROOT overrides the location
 #
