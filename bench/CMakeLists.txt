@@ -1,6 +1,6 @@
+# Google Benchmark kernels of the solver's hot paths (kernels.cpp). Off with
+# -DCEMCD_BUILD_BENCH=OFF; `cemcd bench` needs none of this.
 find_package(benchmark REQUIRED)
-file(GLOB CEMCD_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(CEMCD_BENCH_SOURCES)
-  add_executable(cemcd_bench ${CEMCD_BENCH_SOURCES})
-  target_link_libraries(cemcd_bench PRIVATE cemcd_cli benchmark::benchmark)
-endif()
+add_executable(cemcd_bench kernels.cpp)
+target_link_libraries(cemcd_bench PRIVATE cemcd_core benchmark::benchmark)
+target_include_directories(cemcd_bench PRIVATE ${PROJECT_SOURCE_DIR}/standalone/src)
