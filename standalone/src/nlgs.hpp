@@ -105,7 +105,7 @@ LocalSolution local_solution_of(const Contact& ct, const Constraint& c, const st
                                 const SolveLaws& laws);
 
 // Applies an impulse change (dn, dt, dr) of contact c to its two bodies, as a sweep does.
-void apply_impulse_change(const Constraint& c, double dn, double dt, double dr, SolverBody& A, SolverBody& B);
+void apply_impulse_change(const Constraint& c, double dpn, double dpt, double dpr, SolverBody& A, SolverBody& B);
 
 // Creep of the bonded contacts from the end-of-step velocities (the impulses
 // are already in the contacts).
