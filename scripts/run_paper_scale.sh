@@ -6,9 +6,8 @@
 # `/usr/bin/python3 scripts/studies/run_studies.py --scale paper --out results/paper-study --status`.
 # Resumable: if it is stopped, the same command continues it (finished runs
 # are skipped, unfinished ones continue from their checkpoint with --resume).
-# A stopped run's checkpoint lives in the (ignored) run folder; to continue it
-# from another clone, commit what continues it:
-#   git add -f $(/usr/bin/python3 scripts/studies/run_studies.py --scale paper --out results/paper-study --resume-files)
+# A stopped run's checkpoint lives in the (ignored) run folder, on this
+# machine; it is never committed (an unfinished run stays off main).
 # It keeps the committed summaries of the present cases (--keep-summaries:
 # a run whose summary.json carries its case's fingerprint is not made again
 # for its series.csv, which git does not hold), so it makes only the runs
