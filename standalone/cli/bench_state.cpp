@@ -27,6 +27,7 @@
 #include "case_def.hpp"
 #include "cemcd/accuracy.hpp"
 #include "cemcd/measure.hpp"
+#include "cemcd/solver_settings.hpp"
 #include "cemcd/world.hpp"
 #include "checkpoint.hpp"
 #include "keys.hpp"
@@ -167,18 +168,13 @@ double stress_error(const Stress3& s, const Reference& r) {
 
 nlohmann::ordered_json settings_json(const SolverSettings& s) {
   nlohmann::ordered_json j;
-  j["method"] = method_name(s.method);
-  j["dt"] = s.dt;
-  j["tol"] = s.tol;
-  j["tol_max"] = s.tol_max;
-  j["max_iter"] = s.max_iter;
-  j["extrapolate"] = s.extrapolate;
-  j["warm_start"] = s.warm_start;
-  j["threads"] = s.threads;
-  j["velocity_tol"] = s.velocity_tol;
-  j["proximal_stiffness"] = s.proximal_stiffness;
-  j["newton_sweeps"] = s.newton_sweeps;
-  j["newton_max_solves"] = s.newton_max_solves;
+  for (const SolverSettingSpec& spec : solver_setting_specs()) {
+    switch (spec.type) {
+      case SolverSettingSpec::Type::Number: j[spec.key] = s.*spec.number; break;
+      case SolverSettingSpec::Type::Integer: j[spec.key] = s.*spec.integer; break;
+      case SolverSettingSpec::Type::Method: j[spec.key] = method_name(s.method); break;
+    }
+  }
   return j;
 }
 

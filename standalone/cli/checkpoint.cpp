@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "binary_io.hpp"
+#include "cemcd/solver_settings.hpp"
 
 namespace cemcd::cli {
 namespace fs = std::filesystem;
@@ -56,13 +57,17 @@ template <class A> void fields(A& a, BondKinetics& k) {
   a(k.delta_c); a(k.omega); a(k.creation);
   if (a.version() >= 7) a(k.rupture);  // versions 4-6: displacement
 }
+// The solver's settings, in the table's order (cemcd/solver_settings.hpp:
+// each entry names the version that first holds it; older versions read
+// as the default).
 template <class A> void fields(A& a, SolverSettings& s) {
-  a(s.dt); a(s.tol); a(s.tol_max); a(s.max_iter); a(s.check_every); a(s.relax); a(s.verlet_margin); a(s.creep_correction);
-  if (a.version() >= 5) a(s.extrapolate);  // version 4: plain NLGS (0)
-  if (a.version() >= 6) a(s.threads);      // versions 4, 5: one thread (1)
-  if (a.version() >= 8) a(s.warm_start);   // versions 4-7: full warm start (1)
-  if (a.version() >= 9) {                  // versions 4-8: nlgs (and the other defaults)
-    a(s.method); a(s.velocity_tol); a(s.proximal_stiffness); a(s.newton_sweeps); a(s.newton_max_solves);
+  for (const SolverSettingSpec& spec : solver_setting_specs()) {
+    if (a.version() < spec.since) continue;
+    switch (spec.type) {
+      case SolverSettingSpec::Type::Number: a(s.*spec.number); break;
+      case SolverSettingSpec::Type::Integer: a(s.*spec.integer); break;
+      case SolverSettingSpec::Type::Method: a(s.method); break;
+    }
   }
 }
 template <class A> void fields(A& a, SolverBody& b) {
@@ -190,13 +195,12 @@ class Loader {
 }  // namespace
 
 std::uint32_t oldest_version_for(const SolverSettings& solver) {
-  const SolverSettings d{};
-  const bool method_default = solver.method == d.method && solver.velocity_tol == d.velocity_tol &&
-                              solver.proximal_stiffness == d.proximal_stiffness &&
-                              solver.newton_sweeps == d.newton_sweeps &&
-                              solver.newton_max_solves == d.newton_max_solves;
-  if (!method_default) return kCheckpointVersion;
-  return solver.warm_start == 1.0 ? kVersionWithoutWarmStart : kVersionWithoutMethod;
+  // Version 7 holds every setting up to warm_start's; a later setting at its
+  // default needs no newer version.
+  std::uint32_t version = kVersionWithoutWarmStart;
+  for (const SolverSettingSpec& spec : solver_setting_specs())
+    if (spec.since > version && !solver_setting_is_default(solver, spec)) version = spec.since;
+  return version;
 }
 
 std::uint64_t case_hash(const std::string& text) {

@@ -2,6 +2,8 @@
 // default-constructed core structs, never repeated here as literals.
 #include "keys.hpp"
 
+#include "cemcd/solver_settings.hpp"
+
 #include <algorithm>
 #include <climits>
 
@@ -187,72 +189,31 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
          c.world.kinetics.rupture = text(v) == "plastic" ? BondRupture::Plastic : BondRupture::Displacement;
        }});
 
-  // [solver]
-  add({"solver", "dt", T::Number, "s", show(solver.dt), false, solver_bounds::dt, {}, {}, "time step",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.dt = number(v); }});
-  add({"solver", "tol", T::Number, "dimensionless", show(solver.tol), false, solver_bounds::tol, {}, {},
-       "NLGS convergence: quadratic mean of impulse changes / mean impulse",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.tol = number(v); }});
-  add({"solver", "tol_max", T::Number, "dimensionless", show(solver.tol_max), false, solver_bounds::tol_max, {}, {},
-       "NLGS convergence: largest impulse change / mean impulse",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.tol_max = number(v); }});
-  add({"solver", "max_iter", T::Integer, "sweeps", show(solver.max_iter), false, solver_bounds::max_iter, {}, {},
-       "NLGS sweeps per step at most (reaching it is reported)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.max_iter = small_integer(v); }});
-  add({"solver", "check_every", T::Integer, "sweeps", show(solver.check_every), false, solver_bounds::check_every, {},
-       {}, "NLGS sweeps between two convergence checks",
-       [](CaseDef& c, std::size_t, const KeyValue& v) {
-         c.world.solver.check_every = small_integer(v);
-       }});
-  add({"solver", "creep_correction", T::Number, "dimensionless", show(solver.creep_correction), false,
-       solver_bounds::creep_correction, {}, {},
-       "fraction of a sticking bond's creep (gap, slip, rotation drift) steered back per step"
-       " (construction stages use 0)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.creep_correction = number(v); }});
-  add({"solver", "relax", T::Number, "dimensionless", show(solver.relax), false, solver_bounds::relax, {}, {},
-       "NLGS over-relaxation factor; 1: plain Gauss-Seidel",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.relax = number(v); }});
-  add({"solver", "extrapolate", T::Number, "sweeps", show(solver.extrapolate), false,
-       solver_bounds::extrapolate, {}, {},
-       "largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (README: Solver settings)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.extrapolate = number(v); }});
-  add({"solver", "warm_start", T::Number, "dimensionless", show(solver.warm_start), false,
-       solver_bounds::warm_start, {}, {},
-       "fraction of the last step's impulses the NLGS starts from; 1: full warm start (README: a partial warm start)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.warm_start = number(v); }});
-  add({"solver", "threads", T::Integer, "threads", show(solver.threads), false, solver_bounds::threads, {}, {},
-       "NLGS threads; n >= 2 sweeps n slabs of the sample side by side (another Gauss-Seidel order: results"
-       " depend on n, not on the machine; README: Solver settings)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.threads = small_integer(v); }});
-  add({"solver", "method", T::String, "-", method_name(solver.method), false, any_value(),
-       {method_name(SolverMethod::Nlgs), method_name(SolverMethod::ProximalNlgs), method_name(SolverMethod::Newton)}, {},
-       "how the contact impulses of a step are solved: nlgs (sweeps of the rigid law to tol / tol_max), "
-       "nlgs_proximal (sweeps of the proximal law to tol / tol_max on its natural-map residual), newton "
-       "(experimental: projected Newton with a sparse LDL^T, to velocity_tol); docs/solver.md",
-       [](CaseDef& c, std::size_t, const KeyValue& v) {
-         for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs})
-           if (text(v) == method_name(m)) c.world.solver.method = m;
-       }});
-  add({"solver", "velocity_tol", T::Number, "dimensionless", show(solver.velocity_tol), false,
-       solver_bounds::velocity_tol, {}, {},
-       "newton: stop once the estimated velocity error (M-norm of the last correction / of the "
-       "velocities) is below this",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.velocity_tol = number(v); }});
-  add({"solver", "proximal_stiffness", T::Number, "dimensionless", show(solver.proximal_stiffness), false,
-       solver_bounds::proximal_stiffness, {}, {},
-       "newton, nlgs_proximal: the proximal problem's contact stiffness, x 1 / (W_jj dt^2): a contact takes its impulse "
-       "change over a step as a spring; larger is closer to rigid (docs/solver.md)",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.proximal_stiffness = number(v); }});
-  add({"solver", "newton_sweeps", T::Integer, "sweeps", show(solver.newton_sweeps), false,
-       solver_bounds::newton_sweeps, {}, {}, "newton: NLGS sweeps before the first status guess of a step",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.newton_sweeps = small_integer(v); }});
-  add({"solver", "newton_max_solves", T::Integer, "solves", show(solver.newton_max_solves), false,
-       solver_bounds::newton_max_solves, {}, {},
-       "newton: linear solves per step at most",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.newton_max_solves = small_integer(v); }});
-  add({"solver", "verlet_margin", T::Number, "dimensionless", show(solver.verlet_margin), false,
-       solver_bounds::verlet_margin, {}, {}, "neighbour-list margin / smallest diameter",
-       [](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.verlet_margin = number(v); }});
+  // [solver]: one key per entry of the core's table (cemcd/solver_settings.hpp).
+  for (const SolverSettingSpec& spec : solver_setting_specs()) {
+    KeySpec k{"solver", spec.key, T::Number, spec.unit, solver_setting_text(solver, spec), false, spec.bounds, {}, {},
+              spec.meaning, {}};
+    switch (spec.type) {
+      case SolverSettingSpec::Type::Number:
+        k.set = [p = spec.number](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.*p = number(v); };
+        break;
+      case SolverSettingSpec::Type::Integer:
+        k.type = T::Integer;
+        k.set = [p = spec.integer](CaseDef& c, std::size_t, const KeyValue& v) {
+          c.world.solver.*p = small_integer(v);
+        };
+        break;
+      case SolverSettingSpec::Type::Method:
+        k.type = T::String;
+        k.range = any_value();
+        k.choices = solver_method_names();
+        k.set = [key = std::string(spec.key)](CaseDef& c, std::size_t, const KeyValue& v) {
+          set_solver_setting(c.world.solver, key, text(v));
+        };
+        break;
+    }
+    add(std::move(k));
+  }
 
   // [[disk]]
   add({"disk", "x", T::Number, "m", "required", true, any_value(), {}, {}, "centre, x",

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "bonds.hpp"
+#include "cemcd/solver_settings.hpp"
 #include "detect.hpp"
 #include "geometry.hpp"
 #include "impl.hpp"
@@ -44,38 +45,9 @@ void check_kinetics(const BondKinetics& k) {
 }
 
 // The solver settings, as set at construction or later (set_solver: a
-// `sample.from` case's settings, a YADE engine's attributes).
-void check_solver(const SolverSettings& s) {
-  namespace sb = solver_bounds;
-  // Integers pass the same Interval test as a double (exact for |n| < 2^53).
-  const auto integer = [](const std::string& key, int v, const Interval& in, const std::string& what) {
-    require(in.contains(v), key, "got " + std::to_string(v) + ", expected " + what);
-  };
-  require_in("solver.dt", s.dt, sb::dt, "a time step " + sb::dt.text() + " s");
-  require_in("solver.tol", s.tol, sb::tol, "a tolerance " + sb::tol.text());
-  require_in("solver.tol_max", s.tol_max, sb::tol_max, "a tolerance " + sb::tol_max.text());
-  integer("solver.max_iter", s.max_iter, sb::max_iter, sb::max_iter.text());
-  integer("solver.check_every", s.check_every, sb::check_every, sb::check_every.text());
-  require_in("solver.relax", s.relax, sb::relax, "an over-relaxation factor " + sb::relax.text());
-  require_in("solver.creep_correction", s.creep_correction, sb::creep_correction,
-             "a fraction " + sb::creep_correction.text());
-  require_in("solver.extrapolate", s.extrapolate, sb::extrapolate,
-             "the largest move along an NLGS drift in sweeps, " + sb::extrapolate.text() + " (0: off)");
-  require_in("solver.warm_start", s.warm_start, sb::warm_start,
-             "a fraction of the last step's impulses " + sb::warm_start.text());
-  integer("solver.threads", s.threads, sb::threads, "a number of NLGS threads " + sb::threads.text());
-  require_in("solver.verlet_margin", s.verlet_margin, sb::verlet_margin,
-             "a margin / smallest diameter " + sb::verlet_margin.text());
-  require(s.method == SolverMethod::Nlgs || s.method == SolverMethod::Newton || s.method == SolverMethod::ProximalNlgs,
-          "solver.method", "expected nlgs, nlgs_proximal or newton");
-  require_in("solver.velocity_tol", s.velocity_tol, sb::velocity_tol,
-             "a relative velocity error " + sb::velocity_tol.text());
-  require_in("solver.proximal_stiffness", s.proximal_stiffness, sb::proximal_stiffness,
-             "a contact stiffness ratio " + sb::proximal_stiffness.text());
-  integer("solver.newton_sweeps", s.newton_sweeps, sb::newton_sweeps, "a number of sweeps " + sb::newton_sweeps.text());
-  integer("solver.newton_max_solves", s.newton_max_solves, sb::newton_max_solves,
-          "a number of solves " + sb::newton_max_solves.text());
-}
+// `sample.from` case's settings, a YADE engine's attributes): the table's
+// bounds (cemcd/solver_settings.hpp).
+void check_solver(const SolverSettings& s) { check_solver_settings(s); }
 
 void check_definition(const WorldDef& def) {
   require(std::isfinite(def.gravity.x) && std::isfinite(def.gravity.y), "world.gravity",

@@ -187,8 +187,23 @@ cd.warmStart = 0.9
 O.step()
 check(cd.warmStart == 0.9, 'warmStart = 0.9 is taken and the engine steps')
 
+# Any [solver] key of the standalone case file through solverSettings, with
+# its bounds and names (the core's one table of settings).
+cd.solverSettings = 'method=nlgs_proximal proximal_stiffness=1e5'
+O.step()
+check(cd.solverSettings.startswith('method=nlgs_proximal'), 'solverSettings method=nlgs_proximal is taken and the engine steps')
+for bad, name in (('tolerance=1', 'solver.tolerance'), ('proximal_stiffness=0.5', 'solver.proximal_stiffness'),
+                  ('method=gauss', 'solver.method')):
+    cd.solverSettings = bad
+    try:
+        O.step()
+        check(False, f'solverSettings {bad!r} is refused')
+    except Exception as e:
+        check(name in str(e), f'solverSettings {bad!r} is refused naming {name} ({e})')
+cd.solverSettings = ''
+
 if failures:
     print(f'FAIL: plugin_checks: {len(failures)} failed: ' + '; '.join(failures))
     sys.exit(1)
-print('PASS: plugin_checks: classes, forces, interactions, stress, save/load, stages, height bound, warmStart')
+print('PASS: plugin_checks: classes, forces, interactions, stress, save/load, stages, height bound, warmStart, solverSettings')
 sys.exit(0)

@@ -4,6 +4,8 @@
 // the core's.
 #include "CemcdYade.hpp"
 
+#include "cemcd/solver_settings.hpp"
+
 #include <core/Body.hpp>
 #include <core/BodyContainer.hpp>
 #include <core/Interaction.hpp>
@@ -250,6 +252,7 @@ void CemcdEngine::build()
 	def.solver.verlet_margin  = verletMargin;
 
 	try {
+		cemcd::set_solver_settings(def.solver, solverSettings);
 		m.world = std::make_unique<cemcd::World>(def);
 	} catch (const cemcd::InputError& e) {
 		// The core names disks by their index k among the engine's spheres.
@@ -345,6 +348,11 @@ void CemcdEngine::applyControls()
 	st.threads               = threads;
 	st.verlet_margin         = verletMargin;
 	if (!(st.dt > 0)) fail("O.dt must be > 0");
+	try {
+		cemcd::set_solver_settings(st, solverSettings);
+	} catch (const cemcd::InputError& e) {
+		fail(e.what());
+	}
 	if (std::memcmp(&st, &s.solver, sizeof st) != 0) {
 		try {
 			w.set_solver(st);  // checks the settings (the core's solver.* names: warmStart is solver.warm_start)
