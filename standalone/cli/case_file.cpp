@@ -13,6 +13,8 @@
 
 #include "cemcd/sample.hpp"
 #include "cemcd/types.hpp"
+#include "cemcd/world.hpp"
+#include "case_limits.hpp"
 #include "checkpoint.hpp"
 #include "keys.hpp"
 #include "overrides.hpp"
@@ -69,6 +71,8 @@ class CaseReader {
         base_dir_(std::filesystem::path(source_).parent_path()) {
     def_.source = source_;
   }
+
+  bool start_verified() const { return start_verified_; }
 
   CaseDef read(const toml::table& root) {
     for (auto&& [k, node] : root) {
@@ -236,7 +240,13 @@ class CaseReader {
             throw InputError(std::string("world.") + key,
                              "not allowed with [sample]: the sample defines the box (width = grid width, walls "
                              "at y = 0 and at the grid height)");
+      // Before any allocation: a sample too large for this machine fails now.
+      check_memory(radius_stats(*def_.sample), def_.world.solver, def_.world.kinetics, "sample.n",
+                   machine_memory_bytes());
       generate_sample(*def_.sample, def_.world);  // throws InputError naming sample.KEY
+    } else if (!def_.world.disks.empty()) {
+      check_memory(radius_stats(def_.world.disks), def_.world.solver, def_.world.kinetics, "disk",
+                   machine_memory_bytes());
     }
     if (def_.world.disks.empty() && !def_.start)
       throw InputError("disk", "the case defines no disks; expected at least one [[disk]] table or a [sample]");
@@ -263,6 +273,29 @@ class CaseReader {
     def_.laws.d_mean = def_.start    ? def_.start->d_mean
                        : def_.sample ? def_.sample->d_mean
                                      : mean_diameter(def_.world);
+    check_first_step_of_case();
+  }
+
+  // The first stage's time step against the smallest disk, where it is known
+  // before the run: solver.dt for a "steps" stage, stage.dt if given.
+  void check_first_step_of_case() const {
+    const StageDef& first = def_.stages.front();
+    double dt = 0.0;
+    std::string key;
+    if (first.kind == "steps") {
+      dt = def_.world.solver.dt;
+      key = "solver.dt";
+    } else if (first.spec.dt > 0.0) {
+      dt = first.spec.dt;
+      key = "stage[0].dt";
+    } else {
+      return;  // the stage's rule: step_fraction <d> per step at its reference speed
+    }
+    const Vec2 g = first.kind == "aggregate" ? Vec2{} : def_.world.gravity;  // aggregate: no gravity
+    if (def_.start)
+      check_first_step(starting_disks(*def_.start->world), g, dt, key);
+    else
+      check_first_step(starting_disks(def_.world.disks, def_.world.density), g, dt, key);
   }
 
   // [sample] from = "DIR": the final state of an earlier run (DIR/checkpoint.bin).
@@ -315,13 +348,20 @@ class CaseReader {
     const WorldState& w = c.world;
     if (w.disks.size() == 0 || w.disks.solver.size() != w.disks.size() + 2)
       throw InputError("sample.from", fmt::format("{} holds no usable disks", file.string()));
+    try {
+      check_world_state(w);
+    } catch (const InputError& e) {
+      throw InputError("sample.from", fmt::format("cannot start from {}: its state is inconsistent ({})",
+                                                  file.string(), e.what()));
+    }
+    start_verified_ = c.verified;
     if (c.book.stage_begun)
       throw InputError("sample.from", fmt::format("{} was saved inside a stage, not at the end of the run",
                                                   file.string()));
     SampleStart start;
     start.from = text;
     start.checkpoint = file;
-    start.checkpoint_hash = case_hash(bytes.str());
+    start.checkpoint_hash = checkpoint_content_hash(bytes.str());
     start.protocol = c.book.protocol;
     double sum = 0.0;
     for (double r : w.disks.r) sum += 2.0 * r;
@@ -347,6 +387,7 @@ class CaseReader {
   const std::map<std::string, std::string>& origin_;
   std::filesystem::path base_dir_;  // the case file's folder: sample.from is relative to it
   CaseDef def_;
+  bool start_verified_ = true;
 };
 
 }  // namespace
@@ -365,7 +406,9 @@ LoadedCase parse_case(std::string_view toml_text, const std::string& source_name
   for (const auto& text : overrides) apply_override(root, text, origin);
 
   LoadedCase loaded;
-  loaded.def = CaseReader(source_name, origin).read(root);
+  CaseReader reader(source_name, origin);
+  loaded.def = reader.read(root);
+  loaded.start_verified = reader.start_verified();
   // The state a `sample.from` case starts from is part of the case: its hash
   // is recorded (and so covered by the checkpoint's case hash: --resume
   // refuses to continue once the earlier run's checkpoint has changed).

@@ -28,6 +28,9 @@ struct LoadedCase {
   // The hash of resolved_toml as written, path spelling included: what
   // checkpoints of sample.from cases held until December 2026; still accepted.
   std::uint64_t case_hash_as_spelled = 0;
+  // sample.from's checkpoint carried its CRC-64 and it matched (false: a file
+  // written before checkpoints carried one; its state was checked all the same).
+  bool start_verified = true;
 };
 
 // Reads and checks `file`; `overrides` are "table.key=value" or

@@ -1,5 +1,8 @@
 #include "checkpoint.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -11,15 +14,19 @@
 #include <fmt/format.h>
 
 #include "binary_io.hpp"
+#include "cemcd/crc64.hpp"
 
 namespace cemcd::cli {
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr char kMagic[8] = {'C', 'E', 'M', 'C', 'D', 'C', 'K', 'P'};
+constexpr char kMagic[8] = {'C', 'E', 'M', 'C', 'D', 'C', 'K', '2'};
+constexpr char kMagicBeforeCrc[8] = {'C', 'E', 'M', 'C', 'D', 'C', 'K', 'P'};  // still read, unverified
 constexpr char kTrailer[8] = {'C', 'K', 'P', 'T', '.', 'E', 'N', 'D'};
 constexpr std::uint32_t kByteOrder = 0x01020304u;
+constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + 4 + 8 + 8;
+constexpr std::size_t kCrcBytes = 8;
 
 // Every saved struct is listed field by field below, once, for writing and
 // reading alike. The sizes guard against a field added to a core struct and
@@ -224,15 +231,53 @@ std::string encode_checkpoint(std::uint64_t hash, const WorldState& world, const
   out.put<std::uint64_t>(payload.writer().bytes().size());
   out.bytes() += payload.writer().bytes();
   out.put_bytes(kTrailer, sizeof kTrailer);
+  out.put(crc64(out.bytes().data(), out.bytes().size()));
   return std::move(out.bytes());
 }
 
+std::uint64_t checkpoint_content_hash(const std::string& bytes) {
+  if (bytes.size() < sizeof kMagic + kCrcBytes || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    return case_hash(bytes);  // a file from before the CRC: its bytes are that form already
+  std::string before_crc(kMagicBeforeCrc, sizeof kMagicBeforeCrc);
+  before_crc.append(bytes, sizeof kMagic, bytes.size() - sizeof kMagic - kCrcBytes);
+  return case_hash(before_crc);
+}
+
+namespace {
+
+// The CRC of a file with the present magic: checked before any field is read.
+void check_crc(const std::string& bytes) {
+  if (bytes.size() < kHeaderBytes + sizeof kTrailer + kCrcBytes)
+    throw CheckpointError(fmt::format("the checkpoint is truncated ({} bytes, less than an empty one)", bytes.size()));
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - kCrcBytes, kCrcBytes);
+  const std::uint64_t computed = crc64(bytes.data(), bytes.size() - kCrcBytes);
+  if (stored == computed) return;
+  std::uint64_t payload = 0;
+  std::memcpy(&payload, bytes.data() + kHeaderBytes - 8, 8);
+  const std::size_t expected = kHeaderBytes + sizeof kTrailer + kCrcBytes;
+  if (payload != bytes.size() - expected)
+    throw CheckpointError(fmt::format("the checkpoint is truncated, extended or damaged ({} bytes, its header "
+                                      "says {}; CRC-64 mismatch)",
+                                      bytes.size(), payload <= bytes.size() ? std::to_string(payload + expected)
+                                                                            : std::string("more")));
+  throw CheckpointError(fmt::format("the checkpoint is damaged (CRC-64 {:016x} of its content, {:016x} "
+                                    "recorded)",
+                                    computed, stored));
+}
+
+}  // namespace
+
 Checkpoint decode_checkpoint(const std::string& bytes) {
-  const std::size_t header = sizeof kMagic + 4 + 4 + 8 + 8;
-  if (bytes.size() < header + sizeof kTrailer || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
-    throw CheckpointError("not a cemcd checkpoint (no CEMCDCKP header)");
+  const bool with_crc = bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagic, sizeof kMagic) == 0;
+  const bool before_crc =
+      bytes.size() >= sizeof kMagic && std::memcmp(bytes.data(), kMagicBeforeCrc, sizeof kMagic) == 0;
+  if (!with_crc && !before_crc) throw CheckpointError("not a cemcd checkpoint (no CEMCDCK2 header)");
+  if (with_crc) check_crc(bytes);
+  const std::size_t end = bytes.size() - (with_crc ? kCrcBytes : 0);  // the CRC is not part of the content
+  if (end < kHeaderBytes + sizeof kTrailer) throw CheckpointError("the checkpoint is truncated");
   try {
-    ByteReader head(bytes, sizeof kMagic, header);
+    ByteReader head(bytes, sizeof kMagic, kHeaderBytes);
     const auto version = head.get<std::uint32_t>();
     if (version < kOldestReadable || version > kCheckpointVersion)
       throw CheckpointError(fmt::format("checkpoint format version {}, this cemcd reads versions {} to {}",
@@ -240,12 +285,13 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
     if (head.get<std::uint32_t>() != kByteOrder)
       throw CheckpointError("the checkpoint was written on a machine of another byte order");
     Checkpoint c;
+    c.verified = with_crc;
     c.case_hash = head.get<std::uint64_t>();
     const auto size = head.get<std::uint64_t>();
-    if (size != bytes.size() - header - sizeof kTrailer ||
-        std::memcmp(bytes.data() + header + size, kTrailer, sizeof kTrailer) != 0)
+    if (size != end - kHeaderBytes - sizeof kTrailer ||
+        std::memcmp(bytes.data() + kHeaderBytes + size, kTrailer, sizeof kTrailer) != 0)
       throw CheckpointError("the checkpoint is truncated or has trailing bytes");
-    ByteReader body(bytes, header, header + size);
+    ByteReader body(bytes, kHeaderBytes, kHeaderBytes + size);
     Loader load(body, version);
     load(c.world);
     load(c.book);
@@ -258,20 +304,60 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
   }
 }
 
+namespace {
+
+// Writes all of `bytes` to `path` and flushes them to the disk; on failure
+// removes what it wrote and throws with the system's reason (e.g. "No space
+// left on device").
+void write_durably(const fs::path& path, const std::string& bytes) {
+  const auto fail = [&](const char* what, int err) {
+    std::error_code ec;
+    fs::remove(path, ec);
+    throw std::runtime_error(fmt::format("cannot {} {} ({})", what, path.string(), std::strerror(err)));
+  };
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail("write", errno);
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : EIO;
+      ::close(fd);
+      fail("write", err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    fail("flush", err);
+  }
+  if (::close(fd) != 0) fail("write", errno);
+}
+
+// The rename of a file into `dir` reaches the disk (a crash after it keeps the new name).
+void sync_folder(const fs::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // best effort: the file itself is on the disk already
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
 void write_checkpoint(const fs::path& path, std::uint64_t hash, const WorldState& world, const RunBook& book) {
   const std::string bytes = encode_checkpoint(hash, world, book);
   const fs::path temp = path.string() + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {} ({})", temp.string(), std::strerror(errno)));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (out.fail()) throw std::runtime_error(fmt::format("cannot write {} (write error)", temp.string()));
-  }
+  write_durably(temp, bytes);
   std::error_code ec;
   fs::rename(temp, path, ec);
-  if (ec)
-    throw std::runtime_error(fmt::format("cannot rename {} to {} ({})", temp.string(), path.string(), ec.message()));
+  if (ec) {
+    const std::string why = ec.message();
+    fs::remove(temp, ec);
+    throw std::runtime_error(fmt::format("cannot rename {} to {} ({})", temp.string(), path.string(), why));
+  }
+  sync_folder(path.parent_path());
 }
 
 Checkpoint read_checkpoint(const fs::path& path) {

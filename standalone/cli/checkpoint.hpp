@@ -8,12 +8,18 @@
 // version 5: SolverSettings::extrapolate; version 6: SolverSettings::threads;
 // version 7: BondKinetics::rupture; version 8: SolverSettings::warm_start;
 // version 9: SolverSettings::method and the settings of the other methods):
-//   "CEMCDCKP"  u32 version  u32 0x01020304 (byte order)  u64 case hash
+//   "CEMCDCK2"  u32 version  u32 0x01020304 (byte order)  u64 case hash
 //   u64 payload bytes, payload: WorldState then RunBook, field by field
 //   (a vector: u64 count then its elements; a string: u64 length then bytes)
-//   "CKPT.END"
-// Written to checkpoint.bin.tmp and renamed: a kill leaves the previous
-// checkpoint or the new one, never half of one.
+//   "CKPT.END"  u64 CRC-64/XZ of every byte before it (crc64.hpp)
+// The CRC is checked before anything else is read: a damaged or truncated
+// file is refused, never restored (docs/reliability.md). Files written before
+// the CRC (magic "CEMCDCKP", no CRC after "CKPT.END") are still read, with
+// Checkpoint::verified false; their structure and the restored state's
+// consistency are checked, their numbers cannot be.
+// Written to checkpoint.bin.tmp, flushed to the disk (fsync) and renamed: a
+// kill, a crash or a full disk leaves the previous checkpoint or the new
+// one, never half of one.
 #pragma once
 
 #include <cstdint>
@@ -44,6 +50,7 @@ struct Checkpoint {
   std::uint64_t case_hash = 0;  // case_hash() of the resolved case
   WorldState world;
   RunBook book;
+  bool verified = false;  // its CRC-64 matched (false: a file from before the CRC)
 };
 
 // A checkpoint that cannot be read (missing, truncated, another format).
@@ -54,6 +61,11 @@ class CheckpointError : public std::runtime_error {
 
 // 64-bit FNV-1a of the resolved case text (the case with its overrides).
 std::uint64_t case_hash(const std::string& resolved_toml);
+
+// What `[sample] from` records of the checkpoint it starts from: the FNV-1a
+// 64 of the file as written before the CRC (magic "CEMCDCKP", no CRC), so
+// that a sample remade now has the hash its dependent runs recorded.
+std::uint64_t checkpoint_content_hash(const std::string& checkpoint_bytes);
 
 std::string encode_checkpoint(std::uint64_t case_hash, const WorldState& world, const RunBook& book);
 Checkpoint decode_checkpoint(const std::string& bytes);  // throws CheckpointError

@@ -31,22 +31,23 @@ std::string cell(const std::optional<double>& v) { return v ? num(*v) : std::str
 
 AtomicFile::AtomicFile(std::filesystem::path final_path)
     : final_(std::move(final_path)), temp_(final_.string() + ".tmp") {
-  out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw std::runtime_error(fmt::format("cannot write {} ({})", temp_.string(), std::strerror(errno)));
+  if (!file_.open(temp_, std::ios::binary | std::ios::trunc))
+    throw std::runtime_error(fmt::format("cannot write {} ({})", temp_.string(), std::strerror(errno)));
 }
 
 AtomicFile::~AtomicFile() {
   if (committed_) return;
-  if (out_.is_open()) out_.close();
+  if (file_.buf.is_open()) file_.buf.close();
   std::error_code ec;
   std::filesystem::remove(temp_, ec);
 }
 
 void AtomicFile::finish() {
   if (finished_) return;
-  out_.flush();
-  out_.close();
-  if (out_.fail()) throw std::runtime_error(fmt::format("cannot write {} (write error)", temp_.string()));
+  file_.stream.flush();
+  const bool closed = file_.buf.close() != nullptr;
+  if (!file_.stream || !closed)
+    throw std::runtime_error(fmt::format("cannot write {} ({})", temp_.string(), file_.reason()));
   finished_ = true;
 }
 

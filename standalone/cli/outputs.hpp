@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cemcd/world.hpp"
+#include "checked_stream.hpp"
 #include "observe.hpp"
 
 namespace cemcd::cli {
@@ -29,7 +30,7 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  std::ostream& stream() { return out_; }
+  std::ostream& stream() { return file_.stream; }
   // Writes the data out and renames; throws std::runtime_error on failure.
   void finish();   // flush and close (the data is complete), no rename yet
   void commit();   // finish() if needed, then rename into place
@@ -37,7 +38,7 @@ class AtomicFile {
 
  private:
   std::filesystem::path final_, temp_;
-  std::ofstream out_;
+  CheckedFile file_;
   bool finished_ = false, committed_ = false;
 };
 

@@ -1,5 +1,9 @@
 #include "run_case.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -36,6 +40,13 @@ void check_out_dir(const fs::path& out_dir) {
   const fs::file_status st = fs::status(out_dir, ec);
   if (fs::exists(st) && !fs::is_directory(st))
     throw InputError("--out", fmt::format("'{}' exists and is not a directory", out_dir.string()));
+  // The folder, or the nearest folder above it that exists (where it will be
+  // created), must take new files: a read-only disk fails now, not at the
+  // first checkpoint.
+  fs::path probe = fs::absolute(out_dir, ec);
+  while (!probe.empty() && !fs::exists(probe, ec) && probe != probe.parent_path()) probe = probe.parent_path();
+  if (!probe.empty() && ::access(probe.c_str(), W_OK | X_OK) != 0)
+    throw InputError("--out", fmt::format("cannot write into '{}' ({})", probe.string(), std::strerror(errno)));
 }
 
 std::vector<const StageRunner*> kinds_of(const CaseDef& def) {
@@ -67,8 +78,12 @@ Checkpoint checkpoint_to_resume(const fs::path& out_dir, const LoadedCase& loade
   Checkpoint c;
   try {
     c = read_checkpoint(file);
+    check_world_state(c.world);
   } catch (const CheckpointError& e) {
     throw InputError("--resume", fmt::format("cannot resume from {}: {}", file.string(), e.what()));
+  } catch (const InputError& e) {
+    throw InputError("--resume", fmt::format("cannot resume from {}: its state is inconsistent ({})", file.string(),
+                                             e.what()));
   }
   if (c.case_hash != loaded.case_hash && c.case_hash != loaded.case_hash_as_spelled)
     throw InputError("--resume", fmt::format("{} was written by another case (the resolved case differs: resume "
@@ -105,6 +120,78 @@ struct CreatedDir {
   }
 };
 
+std::string unverified_note(const fs::path& file) {
+  return fmt::format("cemcd: note: {} has no CRC-64 (written before cemcd checkpoints carried one): its structure "
+                     "and state were checked, its numbers could not be\n",
+                     file.string());
+}
+
+// What summary.json records of the finished run.
+RunSummary summarize(const World& world, const CaseDef& def, const RunBook& book) {
+  RunSummary summary;
+  summary.disks = world.n_disks();
+  summary.dt_s = world.state().solver.dt;
+  summary.stress_scale_pa = def.stress_scale_pa;
+  summary.bonds_at_start = book.bonds_at_start;
+  const StepTally& tally = book.tally;
+  summary.steps = world.step_index();
+  summary.time_s = world.time();
+  ObserveRef ref;
+  ref.y_wall0_m = book.y_wall0_m;
+  ref.stress_scale_pa = def.stress_scale_pa;
+  ref.d_mean_m = def.laws.d_mean;
+  summary.final_state = observe(world, ref, book.last);
+  summary.unconverged_steps = tally.unconverged_steps;
+  summary.max_iterations = tally.max_iterations;
+  summary.mean_iterations = tally.steps ? tally.sum_iterations / static_cast<double>(tally.steps) : 0.0;
+  summary.series_rows = book.series_rows;
+  summary.profiles = book.profile_rows;
+  summary.stage_records = book.stage_records;
+  return summary;
+}
+
+// Complete files under temporary names, then renamed into place: a failure
+// (a full disk) before the renames leaves no final name half-written.
+void write_final_files(const fs::path& out_dir, const World& world, const std::string& resolved_toml,
+                       const RunSummary& summary, RunFiles& files) {
+  AtomicFile bodies(out_dir / "bodies.csv");
+  write_bodies_csv(bodies.stream(), world);
+  bodies.finish();
+  AtomicFile contacts(out_dir / "contacts.csv");
+  write_contacts_csv(contacts.stream(), world);
+  contacts.finish();
+  AtomicFile resolved(out_dir / "case_resolved.toml");
+  resolved.stream() << resolved_toml;
+  resolved.finish();
+  AtomicFile summary_file(out_dir / "summary.json");
+  write_summary_json(summary_file.stream(), summary);
+  summary_file.finish();
+
+  files.series.commit();
+  if (files.profile) files.profile->commit();
+  bodies.commit();
+  contacts.commit();
+  resolved.commit();
+  summary_file.commit();  // last: its presence means the run is complete
+}
+
+// After a failure while running: the checkpoint the run can continue from,
+// read back (and so verified), or why there is none.
+std::string what_is_left(const fs::path& out_dir, const CaseDef& def) {
+  if (def.output.checkpoint_every == 0)
+    return "no checkpoint is written (output.checkpoint_every = 0): run the case again";
+  const fs::path file = out_dir / "checkpoint.bin";
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return fmt::format("no checkpoint was written yet: run the case again");
+  try {
+    const Checkpoint c = read_checkpoint(file);
+    return fmt::format("{} (step {}) is intact: make room and continue with --resume", file.string(),
+                       c.world.counters.step);
+  } catch (const std::exception& e) {
+    return fmt::format("{} cannot be read back ({})", file.string(), e.what());
+  }
+}
+
 }  // namespace
 
 RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostream& log,
@@ -118,10 +205,12 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
   RunBook book;
   if (options.resume) {
     Checkpoint c = checkpoint_to_resume(out_dir, loaded);
+    if (!c.verified) log << unverified_note(out_dir / "checkpoint.bin");
     world_holder.emplace(std::move(c.world));
     book = std::move(c.book);
   } else {
     if (def.start) {
+      if (!loaded.start_verified) log << unverified_note(def.start->checkpoint);
       world_holder.emplace(world_from_start(def));
       book.protocol = def.start->protocol;
       // The case's own creep correction, not the sample's (world_from_start
@@ -177,54 +266,20 @@ RunResult run_case(const LoadedCase& loaded, const fs::path& out_dir, std::ostre
       ctx.begin_stage(i);
       kinds[i]->run(ctx, def.stages[i]);
     }
+    result.summary = summarize(world, def, book);
+    write_final_files(out_dir, world, loaded.resolved_toml, result.summary, files);
   } catch (const StopRequested& stop) {
     result.stopped = true;
     result.signal = stop.signal;
     result.stopped_at = world.step_index();
     result.wall_clock_s = progress.elapsed_s();
     return result;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // A full disk, a lost file system, memory: say what is left to continue from.
+    throw std::runtime_error(fmt::format("{}; {}", e.what(), what_is_left(out_dir, def)));
   }
-
-  RunSummary& summary = result.summary;
-  summary.disks = world.n_disks();
-  summary.dt_s = world.state().solver.dt;
-  summary.stress_scale_pa = def.stress_scale_pa;
-  summary.bonds_at_start = book.bonds_at_start;
-  const StepTally& tally = book.tally;
-  summary.steps = world.step_index();
-  summary.time_s = world.time();
-  ObserveRef ref;
-  ref.y_wall0_m = book.y_wall0_m;
-  ref.stress_scale_pa = def.stress_scale_pa;
-  ref.d_mean_m = def.laws.d_mean;
-  summary.final_state = observe(world, ref, book.last);
-  summary.unconverged_steps = tally.unconverged_steps;
-  summary.max_iterations = tally.max_iterations;
-  summary.mean_iterations = tally.steps ? tally.sum_iterations / static_cast<double>(tally.steps) : 0.0;
-  summary.series_rows = book.series_rows;
-  summary.profiles = book.profile_rows;
-  summary.stage_records = book.stage_records;
-
-  // --- complete files under temporary names, then renamed into place ---
-  AtomicFile bodies(out_dir / "bodies.csv");
-  write_bodies_csv(bodies.stream(), world);
-  bodies.finish();
-  AtomicFile contacts(out_dir / "contacts.csv");
-  write_contacts_csv(contacts.stream(), world);
-  contacts.finish();
-  AtomicFile resolved(out_dir / "case_resolved.toml");
-  resolved.stream() << loaded.resolved_toml;
-  resolved.finish();
-  AtomicFile summary_file(out_dir / "summary.json");
-  write_summary_json(summary_file.stream(), summary);
-  summary_file.finish();
-
-  files.series.commit();
-  if (files.profile) files.profile->commit();
-  bodies.commit();
-  contacts.commit();
-  resolved.commit();
-  summary_file.commit();  // last: its presence means the run is complete
   result.wall_clock_s = progress.elapsed_s();
   return result;
 }

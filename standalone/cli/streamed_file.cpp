@@ -11,14 +11,14 @@ namespace cemcd::cli {
 namespace fs = std::filesystem;
 
 StreamedFile::StreamedFile(fs::path final_path, std::ios::openmode mode)
-    : final_(std::move(final_path)), temp_(final_.string() + ".tmp") {
-  out_.open(temp_, std::ios::binary | mode);
-  if (!out_) throw std::runtime_error(fmt::format("cannot write {} ({})", temp_.string(), std::strerror(errno)));
+    : final_(std::move(final_path)), temp_(final_.string() + ".tmp"), file_(std::make_unique<CheckedFile>()) {
+  if (!file_->open(temp_, std::ios::binary | mode))
+    throw std::runtime_error(fmt::format("cannot write {} ({})", temp_.string(), std::strerror(errno)));
 }
 
 StreamedFile StreamedFile::create(fs::path final_path, const std::string& header) {
   StreamedFile f(std::move(final_path), std::ios::out | std::ios::trunc);
-  f.out_ << header << '\n';
+  f.stream() << header << '\n';
   return f;
 }
 
@@ -39,26 +39,29 @@ StreamedFile StreamedFile::resume(fs::path final_path, std::uint64_t bytes) {
   fs::resize_file(temp, bytes, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot cut back {}: {}", temp.string(), ec.message()));
   StreamedFile f(std::move(final_path), std::ios::in | std::ios::out);  // "r+": keeps the content
-  f.out_.seekp(0, std::ios::end);
+  f.stream().seekp(0, std::ios::end);
   return f;
 }
 
 StreamedFile::~StreamedFile() {
-  if (out_.is_open()) out_.close();
+  if (file_ && file_->buf.is_open()) file_->buf.close();
 }
 
 std::uint64_t StreamedFile::flush() {
-  out_.flush();
-  if (!out_) throw std::runtime_error(fmt::format("cannot write {} (write error)", temp_.string()));
-  const auto pos = out_.tellp();
+  std::ostream& out = file_->stream;
+  out.flush();
+  if (!out) throw std::runtime_error(fmt::format("cannot write {} ({})", temp_.string(), file_->reason()));
+  const auto pos = out.tellp();
   if (pos < 0) throw std::runtime_error(fmt::format("cannot tell the size of {}", temp_.string()));
   return static_cast<std::uint64_t>(pos);
 }
 
 void StreamedFile::commit() {
-  out_.flush();
-  out_.close();
-  if (out_.fail()) throw std::runtime_error(fmt::format("cannot write {} (write error)", temp_.string()));
+  std::ostream& out = file_->stream;
+  out.flush();
+  const bool closed = file_->buf.close() != nullptr;
+  if (!out || !closed)
+    throw std::runtime_error(fmt::format("cannot write {} ({})", temp_.string(), file_->reason()));
   std::error_code ec;
   fs::rename(temp_, final_, ec);
   if (ec)

@@ -9,8 +9,10 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <memory>
 #include <string>
+
+#include "checked_stream.hpp"
 
 namespace cemcd::cli {
 
@@ -26,7 +28,7 @@ class StreamedFile {
   StreamedFile(StreamedFile&&) = default;
   ~StreamedFile();
 
-  std::ostream& stream() { return out_; }
+  std::ostream& stream() { return file_->stream; }
   // Flushes and returns the bytes written so far.
   std::uint64_t flush();
   // Flush, close and rename into place; throws std::runtime_error on failure.
@@ -36,7 +38,7 @@ class StreamedFile {
  private:
   StreamedFile(std::filesystem::path final_path, std::ios::openmode mode);
   std::filesystem::path final_, temp_;
-  std::ofstream out_;
+  std::unique_ptr<CheckedFile> file_;
   bool committed_ = false;
 };
 

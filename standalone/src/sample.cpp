@@ -10,6 +10,9 @@ namespace cemcd {
 
 void generate_sample(const SampleDef& sd, WorldDef& def) {
   if (sd.n < 1) throw InputError("sample.n", "got " + std::to_string(sd.n) + ", expected at least 1 disk");
+  constexpr int kMaxSampleDisks = 1 << 30;  // the core's 32-bit disk indices (world.cpp)
+  if (sd.n > kMaxSampleDisks)
+    throw InputError("sample.n", "got " + std::to_string(sd.n) + ", expected at most 2^30 disks (32-bit indices)");
   if (!(sd.d_mean > 0.0)) throw InputError("sample.d_mean", "expected a mean diameter > 0 m");
   if (!(sd.d_min > 0.0) || !(sd.d_max >= sd.d_min))
     throw InputError("sample.d_max", "expected 0 < d_min <= d_max (diameters / d_mean)");
@@ -17,7 +20,7 @@ void generate_sample(const SampleDef& sd, WorldDef& def) {
     throw InputError("sample.spacing", "expected a grid spacing >= d_max so that disks do not overlap");
   if (!(sd.v_max >= 0.0)) throw InputError("sample.v_max", "expected a speed >= 0 m/s");
   const int ncol = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(sd.n)) - 1e-9));
-  const int nrow = (sd.n + ncol - 1) / ncol;
+  const int nrow = static_cast<int>((static_cast<long>(sd.n) + ncol - 1) / ncol);
   const double a = sd.spacing * sd.d_mean;
   Random rng(sd.seed);
   // Random nodes: a Fisher-Yates shuffle of the node list, the first n kept.

@@ -1,7 +1,9 @@
 // World: construction (with the input checks), control, read-only views.
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "bonds.hpp"
 #include "detect.hpp"
@@ -80,11 +82,68 @@ void check_solver(const SolverSettings& s) {
           "a number of iterates " + sb::anderson_depth.text());
 }
 
+// --- bounds that keep the step's arithmetic finite (docs/reliability.md) ---
+
+// A positive double whose inverse is a positive double too, neither of them
+// subnormal: masses, moments of inertia and their inverses (the solver's
+// W blocks) keep their 53 bits.
+bool invertible(double q) { return std::isnormal(q) && q > 0.0 && std::isnormal(1.0 / q); }
+
+// Positions farther than this many smallest radii from the origin are
+// resolved to worse than 1e-6 of that radius (2^32 x 2^-52 = 2^-20).
+constexpr double kPositionRangeInRadii = 4294967296.0;
+
+// Disk indices are 32-bit (Contact::i, j; the solver bodies add the two walls).
+constexpr std::size_t kMaxDisks = std::size_t{1} << 30;
+
+void check_density(double density) {
+  require(std::isnormal(density) && density > 0.0, "world.density",
+          "got " + num(density) + ", expected a density > 0 kg/m^3 that is a normal double (>= " + num(DBL_MIN) +
+              "): the masses rho pi r^2 would vanish or lose their precision");
+}
+
+// The disk's mass and moment of inertia (and their inverses) are normal
+// doubles, its kinetic energy and the acceleration of its load finite.
+void check_disk_arithmetic(const std::string& key, double density, double r, Vec2 v, double w, Vec2 f,
+                           double torque) {
+  const double m = density * M_PI * r * r;
+  const double inertia = 0.5 * m * r * r;
+  if (!invertible(m) || !invertible(inertia)) {
+    const double k = density * M_PI;
+    const double lo = std::max(std::sqrt(DBL_MIN / k), std::pow(2.0 * DBL_MIN / k, 0.25));
+    const double hi = std::min(std::sqrt(1.0 / (DBL_MIN * k)), std::pow(2.0 / (DBL_MIN * k), 0.25));
+    throw InputError(key + ".r", "got " + num(r) + " m, for which the disk's mass (rho pi r^2 = " + num(m) +
+                                     " kg/m) or moment of inertia (m r^2 / 2 = " + num(inertia) +
+                                     " kg m) is not a normal double; expected a radius in [" + num(lo) + ", " +
+                                     num(hi) + "] m at world.density = " + num(density) + " kg/m^3");
+  }
+  const double energy = 0.5 * m * (v.x * v.x + v.y * v.y) + 0.5 * inertia * w * w;
+  require(std::isfinite(energy), key + ".vx",
+          "the disk's kinetic energy overflows (speed " + num(std::hypot(v.x, v.y)) + " m/s, w " + num(w) +
+              " rad/s, mass " + num(m) + " kg/m); expected a speed that keeps it finite");
+  require(std::isfinite(f.x / m) && std::isfinite(f.y / m), key + ".fx",
+          "the acceleration of the disk's load (f / m) overflows; expected a smaller force");
+  require(std::isfinite(torque / inertia), key + ".torque",
+          "the angular acceleration of the disk's load (torque / I) overflows; expected a smaller torque");
+}
+
+// A coordinate `v` (m) that doubles resolve to 1e-6 of the smallest radius.
+void check_resolved(const std::string& key, double v, double r_min) {
+  const double range = kPositionRangeInRadii * r_min;
+  require(std::abs(v) <= range, key,
+          "got " + num(v) + " m, expected at most 2^32 smallest radii (" + num(r_min) + " m) from the origin, |" +
+              key.substr(key.rfind('.') + 1) + "| <= " + num(range) +
+              " m: farther out, doubles resolve positions to worse than 1e-6 of that radius");
+}
+
 void check_definition(const WorldDef& def) {
   require(std::isfinite(def.gravity.x) && std::isfinite(def.gravity.y), "world.gravity",
           "expected two finite numbers (m/s^2)");
   namespace wb = world_bounds;
   require_in("world.density", def.density, wb::density, "a density " + wb::density.text() + " kg/m^3");
+  check_density(def.density);
+  require(def.disks.size() <= kMaxDisks, "disk",
+          "got " + std::to_string(def.disks.size()) + " disks, expected at most 2^30 (32-bit indices)");
   if (def.periodic_width)
     require_in("world.periodic_width", *def.periodic_width, wb::periodic_width,
                "a width " + wb::periodic_width.text() + " m");
@@ -96,12 +155,15 @@ void check_definition(const WorldDef& def) {
   if (def.top_wall_mass)
     require_in("world.top_wall_mass", *def.top_wall_mass, wb::top_wall_mass,
                "a mass " + wb::top_wall_mass.text() + " kg/m");
+  if (def.top_wall_mass)
+    require(invertible(*def.top_wall_mass), "world.top_wall_mass",
+            "got " + num(*def.top_wall_mass) + " kg/m, expected a mass whose inverse is a normal double");
   check_law(def.bonded_law, "contact");
   check_law(def.unbonded_law, "contact");
   check_kinetics(def.kinetics);
   check_solver(def.solver);
 
-  double rmax = 0.0;
+  double rmax = 0.0, rmin = HUGE_VAL;
   for (std::size_t k2 = 0; k2 < def.disks.size(); ++k2) {
     const DiskDef& d = def.disks[k2];
     const std::string key = "disk[" + std::to_string(k2) + "]";
@@ -122,7 +184,19 @@ void check_definition(const WorldDef& def) {
       require(d.y + d.r <= *def.top_wall + kTol, key + ".y",
               "disk " + std::to_string(k2) + " (y=" + num(d.y) + ", r=" + num(d.r) +
                   ") extends above the top wall at y=" + num(*def.top_wall));
+    check_disk_arithmetic(key, def.density, d.r, {d.vx, d.vy}, d.w, {d.fx, d.fy}, d.torque);
     rmax = std::max(rmax, d.r);
+    rmin = std::min(rmin, d.r);
+  }
+  if (!def.disks.empty()) {
+    for (std::size_t k2 = 0; k2 < def.disks.size(); ++k2) {
+      const std::string key = "disk[" + std::to_string(k2) + "]";
+      check_resolved(key + ".x", def.disks[k2].x, rmin);
+      check_resolved(key + ".y", def.disks[k2].y, rmin);
+    }
+    if (def.periodic_width) check_resolved("world.periodic_width", *def.periodic_width, rmin);
+    if (def.bottom_wall) check_resolved("world.bottom_wall", *def.bottom_wall, rmin);
+    if (def.top_wall) check_resolved("world.top_wall", *def.top_wall, rmin);
   }
   if (def.periodic_width && !def.disks.empty())
     require(*def.periodic_width > 2.0 * (2.0 * rmax) * (1.0 + def.solver.verlet_margin), "world.periodic_width",
@@ -130,7 +204,109 @@ void check_definition(const WorldDef& def) {
                 num(2.0 * rmax) + " m) plus the detection margin");
 }
 
+// --- a restored state (checkpoint, YADE save): consistent before any step ---
+
+std::string disk_key(std::size_t k) { return "state: disk " + std::to_string(k); }
+
+bool finite_body(const SolverBody& b) {
+  return std::isfinite(b.vx) && std::isfinite(b.vy) && std::isfinite(b.w) && std::isfinite(b.imx) &&
+         std::isfinite(b.imy) && std::isfinite(b.iI) && std::isfinite(b.r) && b.imx >= 0.0 && b.imy >= 0.0 &&
+         b.iI >= 0.0 && b.r >= 0.0;
+}
+
+void check_wall(const Wall& w, const std::string& key) {
+  require(std::isfinite(w.y) && std::isfinite(w.x_shift) && std::isfinite(w.sigma) && std::isfinite(w.mass) &&
+              w.mass >= 0.0,
+          key, "expected a finite y, x shift, stress and a mass >= 0");
+  require(w.mode == WallMode::Fixed || w.mode == WallMode::Stress, key, "unknown wall mode");
+}
+
+void check_disks_of_state(const WorldState& s) {
+  const Disks& d = s.disks;
+  const std::size_t n = d.size();
+  require(n <= kMaxDisks, "state", std::to_string(n) + " disks, at most 2^30 allowed");
+  require(d.x.size() == n && d.y.size() == n && d.theta.size() == n && d.r.size() == n && d.flags.size() == n &&
+              d.solver.size() == n + 2,
+          "state", "the disks' arrays have different lengths");
+  std::vector<bool> seen(n, false);
+  double r_min = HUGE_VAL;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::int32_t id = d.id[k];
+    require(id >= 0 && static_cast<std::size_t>(id) < n && !seen[static_cast<std::size_t>(id)], disk_key(k),
+            "id " + std::to_string(id) + " is not one of 0 to n-1 once each");
+    seen[static_cast<std::size_t>(id)] = true;
+    require(std::isfinite(d.r[k]) && d.r[k] > 0.0, disk_key(k), "expected a radius > 0 m");
+    require(std::isfinite(d.x[k]) && std::isfinite(d.y[k]) && std::isfinite(d.theta[k]), disk_key(k),
+            "expected a finite position and angle");
+    require(d.flags[k] <= (kFixed | kOnBottomWall | kOnTopWall), disk_key(k), "unknown flags");
+    require(finite_body(d.solver[k]), disk_key(k), "expected finite velocities and inverse masses >= 0");
+    const SolverBody& b = d.solver[k];
+    check_disk_arithmetic(disk_key(k), s.density, d.r[k], {b.vx, b.vy}, b.w, {}, 0.0);
+    r_min = std::min(r_min, d.r[k]);
+  }
+  for (std::size_t k = n; k < n + 2; ++k)
+    require(finite_body(d.solver[k]), "state: walls", "expected finite velocities and inverse masses >= 0");
+  for (std::size_t k = 0; k < n; ++k) {
+    check_resolved(disk_key(k) + " x", d.x[k], r_min);
+    check_resolved(disk_key(k) + " y", d.y[k], r_min);
+  }
+  for (const ExternalLoad& l : d.loads) {
+    require(l.body >= 0 && static_cast<std::size_t>(l.body) < n, "state: loads",
+            "a load on disk " + std::to_string(l.body) + " of " + std::to_string(n));
+    check_disk_arithmetic(disk_key(static_cast<std::size_t>(l.body)), s.density, d.r[l.body], {}, 0.0,
+                          {l.fx, l.fy}, l.torque);
+  }
+}
+
+void check_contacts_of_state(const WorldState& s) {
+  const auto n = static_cast<std::int64_t>(s.disks.size());
+  const Contact* last = nullptr;
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    const Contact& c = s.contacts[k];
+    const std::string key = "state: contact " + std::to_string(k);
+    require(c.i >= 0 && c.i < n, key, "disk " + std::to_string(c.i) + " of " + std::to_string(n));
+    const bool wall = (c.j == kBottomWall && s.bottom.present) || (c.j == kTopWall && s.top.present);
+    require(wall || (c.j > c.i && c.j < n), key,
+            "joins disk " + std::to_string(c.i) + " to " + std::to_string(c.j) + " (expected a later disk of " +
+                std::to_string(n) + " or a wall that is there)");
+    require(s.periodic || c.shift == 0, key, "a periodic image in a world that is not periodic");
+    require(c.bonded <= 1 && c.anchor <= 1, key, "bonded and anchor are 0 or 1");
+    require(std::isfinite(c.impulse[0]) && std::isfinite(c.impulse[1]) && std::isfinite(c.impulse[2]) &&
+                std::isfinite(c.gap0) && std::isfinite(c.point_b[0]) && std::isfinite(c.point_b[1]) &&
+                std::isfinite(c.ref_a[0]) && std::isfinite(c.ref_a[1]) && std::isfinite(c.creep_t) &&
+                std::isfinite(c.creep_r),
+            key, "expected finite impulses and bond geometry");
+    if (last)
+      require(std::tie(last->i, last->j, last->shift) < std::tie(c.i, c.j, c.shift), key,
+              "the contacts are not sorted by (i, j, shift) once each");
+    last = &c;
+  }
+}
+
 }  // namespace
+
+void check_world_state(const WorldState& s) {
+  require(std::isfinite(s.gravity.x) && std::isfinite(s.gravity.y), "state: gravity", "expected finite numbers");
+  check_density(s.density);
+  require(!s.periodic || (std::isfinite(s.width) && s.width > 0.0), "state: width",
+          "expected a periodic width > 0 m");
+  check_wall(s.bottom, "state: bottom wall");
+  check_wall(s.top, "state: top wall");
+  check_law(s.bonded_law, "state: bonded law");
+  check_law(s.unbonded_law, "state: unbonded law");
+  check_kinetics(s.kinetics);
+  require(s.kinetics.creation == BondCreation::Never || s.kinetics.creation == BondCreation::Touching ||
+              s.kinetics.creation == BondCreation::Always,
+          "contact.bond", "unknown bond creation");
+  require(s.kinetics.rupture == BondRupture::Displacement || s.kinetics.rupture == BondRupture::Plastic,
+          "contact.rupture", "unknown bond rupture");
+  check_solver(s.solver);
+  check_disks_of_state(s);
+  check_contacts_of_state(s);
+  const Counters& c = s.counters;
+  require(c.step >= 0 && std::isfinite(c.time) && std::isfinite(c.drift) && c.drift >= 0.0, "state: counters",
+          "expected a step >= 0, a finite time and a drift >= 0");
+}
 
 World::World(const WorldDef& def) : impl_(std::make_unique<Impl>()) {
   check_definition(def);
@@ -180,6 +356,10 @@ World::World(const WorldDef& def) : impl_(std::make_unique<Impl>()) {
   const double d_mean = n ? sum_d / static_cast<double>(n) : 0.0;
   const double span = s.periodic ? s.width : (n ? xmax - xmin : 0.0);
   s.top.mass = def.top_wall_mass.value_or(s.density * span * d_mean);
+  if (s.top.present)
+    require(invertible(s.top.mass), "world.top_wall_mass",
+            "the top wall's mass (default rho width <d> = " + num(s.top.mass) +
+                " kg/m) is not a normal double with a normal inverse; set it");
   detail::update_inverse_masses(s);
 
   const detail::Overlap worst = detail::largest_overlap(s);
@@ -194,9 +374,8 @@ World::World(const WorldDef& def) : impl_(std::make_unique<Impl>()) {
 }
 
 World::World(WorldState state) : impl_(std::make_unique<Impl>()) {
+  check_world_state(state);
   impl_->s = std::move(state);
-  if (impl_->s.disks.solver.size() != impl_->s.disks.size() + 2)
-    throw InputError("state", "solver bodies do not match the disks");
   // The neighbour list is part of the state: keep it as saved so that a
   // resumed run continues exactly as the uninterrupted one.
   impl_->neighbours_valid = true;

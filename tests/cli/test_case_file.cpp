@@ -72,8 +72,8 @@ TEST(cli_case_file, ContactTableSetsBothLaws) {
 }
 
 TEST(cli_case_file, IntegerIsAcceptedForANumber) {
-  const cli::CaseDef c = parse_case("[solver]\ndt = 1\n[world]\ngravity = [0, -10]\n" + kMinimal, "c").def;
-  EXPECT_EQ(c.world.solver.dt, 1.0);
+  const cli::CaseDef c = parse_case("[contact]\nmu_s = 1\n[world]\ngravity = [0, -10]\n" + kMinimal, "c").def;
+  EXPECT_EQ(c.world.bonded_law.mu_s, 1.0);
   EXPECT_EQ(c.world.gravity.y, -10.0);
 }
 

@@ -3,8 +3,10 @@
 // damaged files are refused with CheckpointError.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 
+#include "cemcd/crc64.hpp"
 #include "checkpoint.hpp"
 #include "cemcd/protocol.hpp"
 #include "cemcd/sample.hpp"
@@ -140,8 +142,10 @@ TEST(cli_checkpoint, DamagedFilesAreRefused) {
   std::string magic = bytes;
   magic[0] = 'X';
   EXPECT_THROW(cli::decode_checkpoint(magic), CheckpointError);
-  std::string version = bytes;
+  std::string version = bytes;  // a file of a later cemcd: its CRC is right
   version[8] = static_cast<char>(cli::kCheckpointVersion + 1);
+  const std::uint64_t crc = crc64(version.data(), version.size() - 8);
+  std::memcpy(version.data() + version.size() - 8, &crc, 8);
   try {
     cli::decode_checkpoint(version);
     ADD_FAILURE() << "another version was accepted";

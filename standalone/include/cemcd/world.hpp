@@ -72,11 +72,18 @@ struct DiskView {
   std::uint8_t flags = 0;                // DiskFlag bits
 };
 
+// The checks a restored state passes before a World takes it (a checkpoint,
+// a YADE save): array sizes, disk ids, contact indices and order, finite
+// numbers, the bounds of the settings and of the disks' arithmetic. Throws
+// InputError ("state: contact 12: ...").
+void check_world_state(const WorldState& state);
+
 class World {
  public:
   // Validates the definition; throws InputError naming the key or disk.
   explicit World(const WorldDef& def);
-  // Restores a world from a saved state (checkpoint); no validation beyond sizes.
+  // Restores a world from a saved state (checkpoint); throws InputError
+  // ("state: ...") unless check_world_state() accepts it.
   explicit World(WorldState state);
   ~World();
   World(World&&) noexcept;
