@@ -16,6 +16,9 @@ foreach(suite unit physics cli)
     if(suite STREQUAL "cli")
       target_compile_definitions(test_${suite} PRIVATE CEMCD_EXE="$<TARGET_FILE:cemcd>")
       add_dependencies(test_${suite} cemcd)
+      # The YADE plugin's state codec needs no YADE header: tested here too.
+      target_sources(test_${suite} PRIVATE ${PROJECT_SOURCE_DIR}/yade_plugin/src/bridge.cpp)
+      target_include_directories(test_${suite} PRIVATE ${PROJECT_SOURCE_DIR}/yade_plugin/src)
     endif()
     # TIMEOUT catches a hang, it times nothing: the slowest test needs ~190 s of CPU
     # (PaperTrends.CohesionlessSteadyStateFrictionIsPlausible) and, beside two long

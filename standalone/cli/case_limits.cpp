@@ -94,7 +94,7 @@ void check_memory(const RadiusStats& radii, const SolverSettings& solver, const 
   if (available == 0) return;
   const MemoryEstimate e = estimate_memory(radii, solver, kinetics);
   const auto limit = static_cast<double>(available);
-  if (e.bytes <= limit) return;
+  if (e.bytes <= limit || std::isnan(e.bytes)) return;  // NaN: radii out of range, which the World's check names
   const std::string how = fmt::format("estimate: {:.0f} B per disk and {:.0f} B per neighbour pair, {:.3g} pairs per "
                                       "disk at the densest packing",
                                       kBytesPerDisk, kBytesPerPair, e.pairs_per_disk);
@@ -150,6 +150,7 @@ void check_first_step(const std::vector<StartingDisk>& disks, Vec2 gravity, doub
     const StartingDisk& d = disks[k];
     if (!d.free) continue;
     const double v = std::hypot(d.v.x, d.v.y), a = g + d.load_accel;
+    if (!std::isfinite(a)) continue;  // a load that overflows: the World's check names it (disk[k].fx)
     const double travel = dt * (v + a * dt);  // m: the first step from its speed, accelerated all along
     if (travel > worst || !std::isfinite(travel)) {
       worst = travel;

@@ -6,10 +6,16 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "cemcd/crc64.hpp"
+
 namespace cemcd::yade_bridge {
 namespace {
 
-constexpr const char* kMagic = "cemcd-yade-1:";
+// Version 2 ends with "~" and the CRC-64 of everything before it, 16 hex
+// digits; version 1 (no CRC) is still read.
+constexpr const char* kMagic = "cemcd-yade-2:";
+constexpr const char* kMagicBeforeCrc = "cemcd-yade-1:";
+constexpr std::size_t kCrcText = 17;  // "~" and 16 hex digits
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The codec copies the plain-data structs (Contact, SolverBody, Wall, ...)
@@ -147,19 +153,46 @@ std::string encode(const EngineSnapshot& s) {
   snapshot_io(w, s);
   static const char* hex = "0123456789abcdef";
   std::string out = std::string(kMagic) + layout_signature();
-  out.reserve(out.size() + 2 * w.bytes.size());
+  out.reserve(out.size() + 2 * w.bytes.size() + kCrcText);
   for (unsigned char c : w.bytes) {
     out.push_back(hex[c >> 4]);
     out.push_back(hex[c & 15]);
   }
+  const std::uint64_t crc = crc64(out.data(), out.size());
+  out.push_back('~');
+  for (int k = 15; k >= 0; --k) out.push_back(hex[(crc >> (4 * k)) & 15]);
   return out;
 }
 
-EngineSnapshot decode(const std::string& text) {
+namespace {
+
+// Version 2's CRC, checked before anything is read: the text without it.
+std::string checked_text(const std::string& text) {
+  if (text.size() < std::strlen(kMagic) + kCrcText || text[text.size() - kCrcText] != '~')
+    throw std::runtime_error("cemcd engine state: truncated (no CRC-64 at its end)");
+  std::uint64_t stored = 0;
+  for (std::size_t k = text.size() - 16; k < text.size(); ++k) {
+    const char c = text[k];
+    const int v = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : -1;
+    if (v < 0) throw std::runtime_error("cemcd engine state: damaged (bad character in its CRC-64)");
+    stored = stored << 4 | static_cast<std::uint64_t>(v);
+  }
+  const std::size_t n = text.size() - kCrcText;
+  if (crc64(text.data(), n) != stored)
+    throw std::runtime_error("cemcd engine state: damaged or truncated (CRC-64 mismatch)");
+  return text.substr(0, n);
+}
+
+}  // namespace
+
+EngineSnapshot decode(const std::string& saved) {
+  const std::size_t magic = std::strlen(kMagic);
+  const bool with_crc = saved.compare(0, magic, kMagic) == 0;
+  if (!with_crc && saved.compare(0, magic, kMagicBeforeCrc) != 0)
+    throw std::runtime_error("cemcd engine state: not written by the cemcd plugin");
+  const std::string text = with_crc ? checked_text(saved) : std::string(kMagic) + saved.substr(magic);
   const std::string head = std::string(kMagic) + layout_signature();
   const std::size_t m = head.size();
-  if (text.compare(0, std::strlen(kMagic), kMagic) != 0)
-    throw std::runtime_error("cemcd engine state: not written by the cemcd plugin");
   if (text.compare(0, m, head) != 0 || (text.size() - m) % 2 != 0)
     throw std::runtime_error("cemcd engine state: written by a plugin built from another core version (layout " +
                              text.substr(std::strlen(kMagic), text.find(':', std::strlen(kMagic)) - std::strlen(kMagic)) +
@@ -176,8 +209,11 @@ EngineSnapshot decode(const std::string& text) {
   Reader r{bytes};
   snapshot_io(r, s);
   if (r.at != bytes.size()) throw std::runtime_error("cemcd engine state: trailing bytes");
-  if (s.state.disks.solver.size() != s.state.disks.size() + 2)
-    throw std::runtime_error("cemcd engine state: inconsistent disks");
+  try {
+    check_world_state(s.state);  // what World(WorldState) would refuse, said here
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("cemcd engine state: inconsistent (") + e.what() + ")");
+  }
   return s;
 }
 

@@ -1,7 +1,8 @@
 // Plain C++ glue between the cemcd core and the YADE classes: no YADE header
 // here (this file compiles in seconds; the YADE translation unit is slow).
 //  - EngineSnapshot: everything CemcdEngine must keep across O.save/O.load,
-//    encoded as hex text (safe in YADE's XML and binary archives).
+//    encoded as hex text (safe in YADE's XML and binary archives), with a
+//    CRC-64 so that a damaged save is refused, not restored.
 //  - Row: one series.csv row of the standalone program (same columns, same
 //    definitions), computed with the core's measure functions.
 //  - Force vectors of a contact for YADE's force container.
@@ -30,8 +31,10 @@ struct EngineSnapshot {
   double ref_x_shift = 0.0;  // m: top wall's x shift at the reference
 };
 
-// Hex text of the snapshot ("cemcd-yade-1:" prefix); decode throws
-// std::runtime_error on anything it did not write.
+// Hex text of the snapshot ("cemcd-yade-2:" prefix, "~" and its CRC-64 at
+// the end); decode checks the CRC before anything else and throws
+// std::runtime_error on anything it did not write, damaged or truncated
+// (version 1, without a CRC, is still read).
 std::string encode(const EngineSnapshot& s);
 EngineSnapshot decode(const std::string& text);
 
