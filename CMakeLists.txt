@@ -15,6 +15,21 @@ if(CEMCD_NATIVE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+# Reliability builds (scripts/reliability_checks.sh, docs/reliability.md): in
+# a build folder of their own, with clang.
+option(CEMCD_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer, aborting on the first report" OFF)
+option(CEMCD_FUZZ "The libFuzzer programs of tests/fuzz (clang; coverage instrumentation everywhere)" OFF)
+if(CEMCD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CEMCD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CEMCD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 option(CEMCD_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CEMCD_BUILD_BENCH "Build the Google Benchmark kernels" ON)
 option(CEMCD_BUILD_YADE "Build the YADE plugin (inside the YADE chroot only)" OFF)

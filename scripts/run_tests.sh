@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Sets everything up and runs every test: GoogleTest through ctest, the Python
-# tests, then the YADE tests (tests/yade/run_all.sh: the Debian 13 chroot with
+# tests, the reliability checks (scripts/reliability_checks.sh: an ASan +
+# UBSan build of the unit, CLI and fast physics tests, a fuzz smoke run),
+# then the YADE tests (tests/yade/run_all.sh: the Debian 13 chroot with
 # packaged YADE 2025.2.0 is set up idempotently, the plugin built, layout
 # guard, plugin checks and the three cross-checks). Exit status non-zero if
 # anything fails.
-#   CEMCD_SKIP_YADE=1   skip the YADE part (said loudly; for a quick local run)
+#   CEMCD_SKIP_YADE=1         skip the YADE part (said loudly; for a quick local run)
+#   CEMCD_SKIP_RELIABILITY=1  skip the sanitizer build and the fuzz run (said loudly)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$here/build"
@@ -15,6 +18,12 @@ ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
 /usr/bin/python3 -m pytest -q "$here/tests/python" "$here/reference"
 t1=$(date +%s)
 echo "run_tests: standalone tests passed ($(( t1 - t0 )) s)"
+if [ -n "${CEMCD_SKIP_RELIABILITY:-}" ]; then
+  echo "run_tests: *** sanitizer build and fuzz run SKIPPED (CEMCD_SKIP_RELIABILITY is set) ***"
+else
+  bash "$here/scripts/reliability_checks.sh"
+  echo "run_tests: reliability checks passed ($(( $(date +%s) - t1 )) s)"
+fi
 
 if [ -n "${CEMCD_SKIP_YADE:-}" ]; then
   echo "run_tests: *** YADE tests SKIPPED (CEMCD_SKIP_YADE is set) ***"

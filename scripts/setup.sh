@@ -8,7 +8,8 @@ build="${1:-$here/build}"
 
 packages=(cmake g++ make pkg-config libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev
           nlohmann-json3-dev libbenchmark-dev libgtest-dev python3-numpy python3-matplotlib
-          python3-pytest)
+          python3-pytest
+          clang libclang-rt-14-dev)  # the sanitizer and libFuzzer build (scripts/reliability_checks.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -26,3 +26,6 @@ foreach(suite unit physics cli)
     gtest_discover_tests(test_${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1500)
   endif()
 endforeach()
+
+# The fuzz targets: their corpus and regressions replayed in every build.
+add_subdirectory(fuzz)

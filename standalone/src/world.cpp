@@ -93,8 +93,20 @@ bool invertible(double q) { return std::isnormal(q) && q > 0.0 && std::isnormal(
 // resolved to worse than 1e-6 of that radius (2^32 x 2^-52 = 2^-20).
 constexpr double kPositionRangeInRadii = 4294967296.0;
 
+// Contact::shift counts periodic images in 16 bits: disks farther apart than
+// 32767 widths cannot be paired, so none may start beyond half of that.
+constexpr double kPeriodicRangeInWidths = 16383.0;
+
 // Disk indices are 32-bit (Contact::i, j; the solver bodies add the two walls).
 constexpr std::size_t kMaxDisks = std::size_t{1} << 30;
+
+// A periodic x that the 16-bit image count of a contact can reach.
+void check_within_images(const std::string& key, double x, double width) {
+  const double range = kPeriodicRangeInWidths * width;
+  require(std::abs(x) <= range, key,
+          "got " + num(x) + " m, expected at most 16383 periodic widths (" + num(width) +
+              " m) from the origin, within +-" + num(range) + " m: contacts count periodic images in 16 bits");
+}
 
 void check_density(double density) {
   require(std::isnormal(density) && density > 0.0, "world.density",
@@ -131,8 +143,8 @@ void check_disk_arithmetic(const std::string& key, double density, double r, Vec
 void check_resolved(const std::string& key, double v, double r_min) {
   const double range = kPositionRangeInRadii * r_min;
   require(std::abs(v) <= range, key,
-          "got " + num(v) + " m, expected at most 2^32 smallest radii (" + num(r_min) + " m) from the origin, |" +
-              key.substr(key.rfind('.') + 1) + "| <= " + num(range) +
+          "got " + num(v) + " m, expected at most 2^32 smallest radii (" + num(r_min) +
+              " m) from the origin, within +-" + num(range) +
               " m: farther out, doubles resolve positions to worse than 1e-6 of that radius");
 }
 
@@ -194,7 +206,11 @@ void check_definition(const WorldDef& def) {
       check_resolved(key + ".x", def.disks[k2].x, rmin);
       check_resolved(key + ".y", def.disks[k2].y, rmin);
     }
-    if (def.periodic_width) check_resolved("world.periodic_width", *def.periodic_width, rmin);
+    if (def.periodic_width) {
+      check_resolved("world.periodic_width", *def.periodic_width, rmin);
+      for (std::size_t k2 = 0; k2 < def.disks.size(); ++k2)
+        check_within_images("disk[" + std::to_string(k2) + "].x", def.disks[k2].x, *def.periodic_width);
+    }
     if (def.bottom_wall) check_resolved("world.bottom_wall", *def.bottom_wall, rmin);
     if (def.top_wall) check_resolved("world.top_wall", *def.top_wall, rmin);
   }
@@ -246,9 +262,15 @@ void check_disks_of_state(const WorldState& s) {
   }
   for (std::size_t k = n; k < n + 2; ++k)
     require(finite_body(d.solver[k]), "state: walls", "expected finite velocities and inverse masses >= 0");
+  if (s.periodic && n > 0) {
+    const double d_max = 2.0 * *std::max_element(d.r.begin(), d.r.end());
+    require(s.width > 2.0 * d_max, "state: width",
+            "got " + num(s.width) + " m, expected more than twice the largest diameter (" + num(d_max) + " m)");
+  }
   for (std::size_t k = 0; k < n; ++k) {
     check_resolved(disk_key(k) + " x", d.x[k], r_min);
     check_resolved(disk_key(k) + " y", d.y[k], r_min);
+    if (s.periodic) check_within_images(disk_key(k) + " x", d.x[k], s.width);
   }
   for (const ExternalLoad& l : d.loads) {
     require(l.body >= 0 && static_cast<std::size_t>(l.body) < n, "state: loads",

@@ -154,6 +154,20 @@ TEST(cli_case_limits, APositionBeyondTheResolutionIsRefused) {
   EXPECT_THROW(World{def}, InputError);
 }
 
+// Contacts count periodic images in 16 bits: two disks 40,000 widths apart
+// that the grid pairs ended in std::overflow_error (exit 1) once the world
+// was built; now the position is refused (16383 widths, 1638.3 m here).
+TEST(cli_case_limits, APositionBeyondThePeriodicImagesIsRefused) {
+  const std::string text = "[world]\nperiodic_width = 0.1\n[[disk]]\nx = 0.02\ny = 0\nr = 0.005\n[[disk]]\nx = X\n"
+                           "y = 0\nr = 0.005\n[[stage]]\nkind = \"steps\"\nsteps = 2\n";
+  const auto with_x = [&](const std::string& x) { return text.substr(0, text.find('X')) + x + text.substr(text.find('X') + 1); };
+  const std::string err = expect_refused(with_x("4000.032"), "disk[1].x");
+  EXPECT_NE(err.find("within +-1638.3 m"), std::string::npos) << err;
+  TempDir tmp;
+  write_text(tmp / "case.toml", with_x("1638.232"));
+  run_ok(tmp / "case.toml", tmp / "out", tmp.path());
+}
+
 TEST(cli_case_limits, AnOverflowingKineticEnergyIsRefused) {
   expect_refused("[[disk]]\nx = 0\ny = 0\nr = 0.01\nvx = 1e160\n[[stage]]\nkind = \"steps\"\nsteps = 2\n"
                  "[solver]\ndt = 1e-300\n",

@@ -216,11 +216,21 @@ TEST(cli_checkpoint_integrity, InconsistentStatesAreRefusedNamingWhat) {
   s = good;
   s.disks.loads.push_back({static_cast<std::int32_t>(n), 1.0, 0.0, 0.0});
   refused(s, "state: loads");
+  // Found by fuzz_checkpoint (tests/fuzz/regressions/checkpoint/periodic_image_beyond_16_bits):
+  // a width of 3e-5 m put disks 3.6 million images apart, and the next
+  // neighbour search threw std::overflow_error.
+  s = good;
+  ASSERT_TRUE(s.periodic);
+  s.width = 3.189086914e-05;
+  refused(s, "state: width");
+  s = good;
+  s.disks.x[4] = 16384.0 * s.width;
+  refused(s, "periodic widths");
 }
 
 // Through the program: a damaged checkpoint is refused by --resume and by
 // [sample] from with exit 2 and one line naming the file; nothing is touched.
-class DamagedCheckpoint : public ::testing::Test {
+class cli_damaged_checkpoint : public ::testing::Test {
  protected:
   TempDir tmp;
   fs::path out() const { return tmp / "out"; }
@@ -233,7 +243,7 @@ class DamagedCheckpoint : public ::testing::Test {
   }
 };
 
-TEST_F(DamagedCheckpoint, ResumeRefusesAFlippedByteAnywhere) {
+TEST_F(cli_damaged_checkpoint, ResumeRefusesAFlippedByteAnywhere) {
   const fs::path file = out() / "checkpoint.bin";
   const std::string bytes = read_text(file);
   const std::string series = read_text(out() / "series.csv.tmp");
@@ -247,7 +257,8 @@ TEST_F(DamagedCheckpoint, ResumeRefusesAFlippedByteAnywhere) {
     EXPECT_EQ(r.status, 2) << "byte " << k;
     ASSERT_EQ(r.err_lines().size(), 1u) << r.err;
     EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("damaged"), std::string::npos) << r.err;
+    const bool said = r.err.find(k < 8 ? "not a cemcd checkpoint" : "damaged") != std::string::npos;
+    EXPECT_TRUE(said) << r.err;
     EXPECT_EQ(read_text(file), damaged);  // nothing touched
     EXPECT_EQ(read_text(out() / "series.csv.tmp"), series);
   }
@@ -257,7 +268,7 @@ TEST_F(DamagedCheckpoint, ResumeRefusesAFlippedByteAnywhere) {
   EXPECT_EQ(r.status, 0) << r.err;
 }
 
-TEST_F(DamagedCheckpoint, ResumeRefusesAConsistentCrcOverAnInconsistentState) {
+TEST_F(cli_damaged_checkpoint, ResumeRefusesAConsistentCrcOverAnInconsistentState) {
   const fs::path file = out() / "checkpoint.bin";
   cli::Checkpoint c = cli::read_checkpoint(file);
   ASSERT_FALSE(c.world.contacts.empty());
@@ -270,7 +281,7 @@ TEST_F(DamagedCheckpoint, ResumeRefusesAConsistentCrcOverAnInconsistentState) {
   EXPECT_NE(r.err.find("inconsistent"), std::string::npos) << r.err;
 }
 
-TEST_F(DamagedCheckpoint, SampleFromRefusesAFlippedByte) {
+TEST_F(cli_damaged_checkpoint, SampleFromRefusesAFlippedByte) {
   // The finished run is a sample; its checkpoint damaged at 30 %, 50 % and 90 %.
   ASSERT_EQ(run_cemcd({"run", case_path("tiny_sample.toml").string(), "--out", out().string(), "--resume"},
                       tmp.path())
