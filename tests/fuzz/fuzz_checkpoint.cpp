@@ -15,6 +15,7 @@
 #include "cemcd/crc64.hpp"
 #include "cemcd/world.hpp"
 #include "checkpoint.hpp"
+#include "fuzz_limits.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
@@ -36,9 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)world.contacts();
     (void)world.kinetic_energy();
     if (world.n_disks() <= 64 && world.state().contacts.size() <= 512) {
-      SolverSettings s = world.state().solver;
-      s.max_iter = std::min(s.max_iter, 50);
-      world.set_solver(s);
+      world.set_solver(fuzz::capped(world.state().solver));
       world.step();
     }
   } catch (const cli::CheckpointError&) {
