@@ -1,5 +1,6 @@
 #include "case_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -273,7 +274,29 @@ class CaseReader {
     def_.laws.d_mean = def_.start    ? def_.start->d_mean
                        : def_.sample ? def_.sample->d_mean
                                      : mean_diameter(def_.world);
+    check_step_fractions();
     check_first_step_of_case();
+  }
+
+  // The protocol stages' rule dt = step_fraction <d> / v_ref moves a disk at
+  // the reference speed by step_fraction <d> per step: at most the smallest radius.
+  void check_step_fractions() const {
+    double r_min = HUGE_VAL;
+    if (def_.start)
+      for (double r : def_.start->world->disks.r) r_min = std::min(r_min, r);
+    for (const DiskDef& d : def_.world.disks) r_min = std::min(r_min, d.r);
+    const double d_mean = def_.laws.d_mean;
+    for (std::size_t i = 0; i < def_.stages.size(); ++i) {
+      const StageSpec& spec = def_.stages[i].spec;
+      if (!is_protocol_kind(def_.stages[i].kind) || !(spec.step_fraction > 0.0) || spec.dt > 0.0) continue;
+      if (spec.step_fraction * d_mean <= r_min) continue;
+      throw InputError(fmt::format("stage[{}].step_fraction", i),
+                       fmt::format("got {}: a step would move a disk at the stage's reference speed by {} <d> = "
+                                   "{} m, more than the smallest radius ({} m): contacts would be missed; "
+                                   "expected at most {:.3g}",
+                                   spec.step_fraction, spec.step_fraction, spec.step_fraction * d_mean, r_min,
+                                   r_min / d_mean));
+    }
   }
 
   // The first stage's time step against the smallest disk, where it is known

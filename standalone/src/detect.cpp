@@ -206,10 +206,11 @@ void rebuild_contacts(WorldState& s) {
           double dx = d.x[j] - xi;
           std::int32_t shift = 0;
           if (s.periodic) {
-            const long image = -std::lround(dx / s.width);
-            if (image < -32767 || image > 32767)
+            // Checked before rounding: lround of a huge or NaN ratio is undefined (UBSan, fuzzing).
+            const double images = dx / s.width;
+            if (!(std::abs(images) <= 32767.0))
               throw std::overflow_error("cemcd: periodic image of a contact beyond 32767 widths");
-            shift = static_cast<std::int32_t>(image);
+            shift = static_cast<std::int32_t>(-std::lround(images));
             dx += shift * s.width;
           }
           const double dy = d.y[j] - yi;

@@ -223,5 +223,22 @@ TEST(cli_case_limits, AProtocolStageTimeStepIsCheckedToo) {
   }
 }
 
+// Found by fuzz_case_file (regressions/case_file/aggregate_step_fraction_1e28):
+// step_fraction = 1e28 made the aggregate's dt 1e28 <d> / v, the disks jumped
+// 1e26 m, and the next neighbour search negated LONG_MIN (UBSan).
+TEST(cli_case_limits, AStepFractionThatJumpsOverTheSmallestDiskIsRefused) {
+  // Diameters 0.4 to 1.6 <d>: a smallest radius of at least 0.2 <d>.
+  const std::string text = "[sample]\nn = 16\n[[stage]]\nkind = \"aggregate\"\nstep_fraction = ";
+  EXPECT_NO_THROW(parse(text + "0.15\n"));
+  try {
+    parse(text + "0.3\n");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "stage[0].step_fraction");
+    EXPECT_NE(std::string(e.what()).find("more than the smallest radius"), std::string::npos) << e.what();
+  }
+  expect_refused(text + "9999999999999999999999999991.00\n", "stage[0].step_fraction");
+}
+
 }  // namespace
 }  // namespace cemcd::test
