@@ -27,14 +27,17 @@ t1=$(date +%s)
 echo "reliability: sanitizer build ($(( t1 - t0 )) s)"
 
 # 1. The tests under the sanitizers. Left out: the paper trends and the drift
-# studies (minutes each at -O1 with ASan) and the solver-method comparisons
-# (their convergence budgets are tuned on gcc's bits).
+# studies (minutes each at -O1 with ASan), the solver-method comparisons
+# (their convergence budgets are tuned on gcc's bits) and two of the four
+# whole-protocol reruns (determinism and kill -9: the other two keep the
+# checkpoint and resume paths under the sanitizers; 50 s saved).
 reports="$build/sanitizer-reports"
 rm -rf "$reports" && mkdir -p "$reports"
 export LSAN_OPTIONS="suppressions=$here/tests/fuzz/lsan.supp:print_suppressions=0"
 export OMP_WAIT_POLICY=PASSIVE
 ASAN_OPTIONS="detect_leaks=1:log_path=$reports/asan" UBSAN_OPTIONS="print_stacktrace=1:log_path=$reports/ubsan" \
-  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E '^(PaperTrends|Drift|Solvers)\.'
+  ctest --test-dir "$build" --output-on-failure -j"$(nproc)" \
+  -E '^(PaperTrends|Drift|Solvers)\.|^cli_protocol\.(SameCaseTwiceIsByteIdentical|KillAndResumeGivesTheSameBytes)$'
 if [ -n "$(ls -A "$reports")" ]; then
   cat "$reports"/* >&2
   echo "reliability: FAILED: sanitizer reports in $reports" >&2
