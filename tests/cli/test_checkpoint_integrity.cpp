@@ -164,7 +164,7 @@ TEST(cli_checkpoint_integrity, EveryCommittedCheckpointPassesTheChecks) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 8);
+  EXPECT_GE(checked, 7);  // the six solver fixtures and tests/cli/cases/v4_sample
 }
 
 // A state that decodes (its CRC is right) but does not hold together.
