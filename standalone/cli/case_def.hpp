@@ -39,6 +39,10 @@ struct OutputDef {
   // end). Empty: each stage kind's default (1 for "steps", 100 for aggregate,
   // densify, confine; shear: every 0.005 of gamma).
   std::optional<std::int64_t> every_steps;
+  // Shear stages: a series row every step while the stage's gamma is below
+  // this (dimensionless; 0: none), so that a peak within its first steps is
+  // resolved; beyond it, the rows of `every` or every 0.005 of gamma.
+  double every_step_to_gamma = 0.0;
   // Layer height of profile.csv and of the band, m. Empty: <d>.
   std::optional<double> layer_height_m;
   // checkpoint.bin every this many steps (world step index), and at each

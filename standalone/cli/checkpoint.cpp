@@ -39,6 +39,9 @@ static_assert(sizeof(Counters) == 64);
 static_assert(sizeof(StageProgress) == 144);
 static_assert(sizeof(ProtocolState) == 16);
 static_assert(sizeof(ShearSample) == 40);
+static_assert(sizeof(BondBreak) == 32);
+static_assert(sizeof(BreakTally) == 8 * kBreakCauses);
+static_assert(sizeof(ShearBreak) == 8);
 #endif
 
 template <class T> struct is_vector : std::false_type {};
@@ -80,9 +83,11 @@ template <class A> void fields(A& a, Counters& c) {
   a(c.step); a(c.time); a(c.drift); a(c.rebuilds); a(c.bonds_formed); a(c.bonds_broken);
   a(c.unconverged_steps); a(c.next_reorder);
 }
+template <class A> void fields(A& a, BondBreak& b) { a(b.x); a(b.y); a(b.nx); a(b.ny); a(b.cause); }
 template <class A> void fields(A& a, WorldState& s) {
   a(s.gravity); a(s.density); a(s.periodic); a(s.width); a(s.bottom); a(s.top); a(s.bonded_law);
   a(s.unbonded_law); a(s.kinetics); a(s.solver); a(s.disks); a(s.contacts); a(s.counters);
+  if (a.version() >= 10) a(s.last_breaks);  // versions 4-9: none
 }
 template <class A> void fields(A& a, StageProgress& p) {
   a(p.kind); a(p.steps); a(p.time0); a(p.dt); a(p.sigma_wall); a(p.v_ref); a(p.ke0); a(p.calm_steps);
@@ -100,12 +105,17 @@ template <class A> void fields(A& a, LastStep& l) {
   a(l.iterations); a(l.residual_qm); a(l.residual_max); a(l.converged); a(l.wall_force_y);
 }
 template <class A> void fields(A& a, VtkFrame& f) { a(f.step); a(f.time_s); }
+template <class A> void fields(A& a, BreakTally& t) { a(t.by_cause); }
+template <class A> void fields(A& a, ShearBreak& b) { a(b.height); a(b.cause); }
 template <class A> void fields(A& a, RunBook& b) {
   a(b.stage_index); a(b.stage_begun); a(b.stage_steps_done); a(b.stage_time0_s);
   a(b.tally); a(b.warnings_printed); a(b.y_wall0_m); a(b.bonds_at_start); a(b.last);
   a(b.protocol); a(b.progress); a(b.next_row_k); a(b.next_profile_k); a(b.history);
   a(b.series_rows); a(b.profile_rows); a(b.series_bytes); a(b.profile_bytes); a(b.vtk_frames);
   a(b.stage_records);
+  if (a.version() >= 10) {  // versions 4-9: no ruptures by cause, no start fabric
+    a(b.stage_breaks); a(b.shear_breaks); a(b.shear_start_fabric);
+  }
 }
 
 class Saver {
@@ -195,7 +205,7 @@ std::uint32_t oldest_version_for(const SolverSettings& solver) {
                               solver.proximal_stiffness == d.proximal_stiffness &&
                               solver.newton_sweeps == d.newton_sweeps &&
                               solver.newton_max_solves == d.newton_max_solves;
-  if (!method_default) return kCheckpointVersion;
+  if (!method_default) return kVersionWithoutBreaks;
   return solver.warm_start == 1.0 ? kVersionWithoutWarmStart : kVersionWithoutMethod;
 }
 
@@ -208,9 +218,15 @@ std::uint64_t case_hash(const std::string& text) {
   return h;
 }
 
+std::uint32_t oldest_version_for(const WorldState& world, const RunBook& book) {
+  const bool breaks = !world.last_breaks.empty() || book.stage_breaks.total() != 0 || !book.shear_breaks.empty() ||
+                      !book.shear_start_fabric.empty();
+  return breaks ? kCheckpointVersion : oldest_version_for(world.solver);
+}
+
 std::string encode_checkpoint(std::uint64_t hash, const WorldState& world, const RunBook& book) {
   // The oldest version that holds the state (checkpoint.hpp: kVersionWithoutWarmStart).
-  const std::uint32_t version = oldest_version_for(world.solver);
+  const std::uint32_t version = oldest_version_for(world, book);
   Saver payload(version);
   payload(world);
   payload(book);

@@ -7,7 +7,9 @@
 // see checkpoint.cpp; version 4: the 64-byte Contact, without opened;
 // version 5: SolverSettings::extrapolate; version 6: SolverSettings::threads;
 // version 7: BondKinetics::rupture; version 8: SolverSettings::warm_start;
-// version 9: SolverSettings::method and the settings of the other methods):
+// version 9: SolverSettings::method and the settings of the other methods;
+// version 10: WorldState::last_breaks and the RunBook's ruptures by cause
+// and shear start fabric):
 //   "CEMCDCKP"  u32 version  u32 0x01020304 (byte order)  u64 case hash
 //   u64 payload bytes, payload: WorldState then RunBook, field by field
 //   (a vector: u64 count then its elements; a string: u64 length then bytes)
@@ -26,7 +28,7 @@
 
 namespace cemcd::cli {
 
-inline constexpr std::uint32_t kCheckpointVersion = 9;
+inline constexpr std::uint32_t kCheckpointVersion = 10;
 // Versions 4 (no solver.extrapolate; read as 0), 5 (no solver.threads;
 // read as 1), 6 (no contact.rupture; read as displacement) and 7 (no
 // solver.warm_start; read as 1) are still read.
@@ -38,7 +40,11 @@ inline constexpr std::uint32_t kVersionWithoutWarmStart = 7;
 // Likewise a state whose method settings are all at their defaults is
 // written as version 8 (or 7): only states that use them need version 9.
 inline constexpr std::uint32_t kVersionWithoutMethod = 8;
+// And a state without bond ruptures recorded (none in the last step, none
+// counted in the book, no shear start fabric) as version 9 or older.
+inline constexpr std::uint32_t kVersionWithoutBreaks = 9;
 std::uint32_t oldest_version_for(const SolverSettings& solver);
+std::uint32_t oldest_version_for(const WorldState& world, const RunBook& book);
 
 struct Checkpoint {
   std::uint64_t case_hash = 0;  // case_hash() of the resolved case

@@ -385,6 +385,10 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        "a series.csv row every this many steps of a stage, and at each stage's end (default: steps 1; "
        "aggregate, densify, confine 100; shear: every 0.005 of gamma)",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.every_steps = integer(v); }});
+  add({"output", "every_step_to_gamma", T::Number, "dimensionless", "0", false, non_negative(), {}, {},
+       "shear stages: a series.csv row every step while the stage's gamma is below this (a peak within the "
+       "first steps falls between rows of every 0.005 of gamma); 0: none",
+       [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.every_step_to_gamma = number(v); }});
   add({"output", "layer_height", T::Number, "m", "<d>", false, positive(), {}, {},
        "layer height of profile.csv and of the shear band",
        [](CaseDef& c, std::size_t, const KeyValue& v) { c.output.layer_height_m = number(v); }});

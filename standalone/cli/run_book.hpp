@@ -30,6 +30,24 @@ struct VtkFrame {
   double time_s = 0.0;
 };
 
+// Bond ruptures counted by cause (cemcd::BreakCause order: tension, sliding,
+// rolling, mixed, stuck).
+struct BreakTally {
+  std::int64_t by_cause[kBreakCauses] = {0, 0, 0, 0, 0};
+  std::int64_t total() const {
+    std::int64_t n = 0;
+    for (std::int64_t c : by_cause) n += c;
+    return n;
+  }
+};
+
+// A rupture in a shear stage: how high its contact point was in the sample
+// then, (y - y_bottom) / (y_top - y_bottom), and its cause (BreakCause).
+struct ShearBreak {
+  float height = 0.0f;    // dimensionless, 0 at the bottom wall, 1 at the top
+  std::uint8_t cause = 0;
+};
+
 struct RunBook {
   // --- where the run is ---
   std::uint64_t stage_index = 0;      // the stage being run; the number of stages once all are done
@@ -50,6 +68,9 @@ struct RunBook {
   std::int64_t next_row_k = 1;        // shear: next series row once gamma >= k * kShearRowGamma
   std::int64_t next_profile_k = 1;    // shear: next profile once gamma >= k * kProfileGamma
   std::vector<ShearSample> history;   // shear: the stage's series rows (gamma, eps_p, eps_q, p*, q*)
+  BreakTally stage_breaks;            // the ruptures of the stage under way, by cause
+  std::vector<ShearBreak> shear_breaks;  // shear: every rupture of the stage, where and why
+  std::string shear_start_fabric;     // shear: the contact fabric when the stage began (JSON text)
 
   // --- the output files ---
   std::int64_t series_rows = 0;
@@ -61,6 +82,7 @@ struct RunBook {
 };
 
 inline constexpr double kShearRowGamma = 0.005;  // shear stages: a series row every this much gamma
+                                                 // (and every step below [output] every_step_to_gamma)
 inline constexpr double kProfileGamma = 0.1;     // shear stages: a profile every this much gamma
 inline constexpr std::int64_t kProtocolRowSteps = 100;  // other protocol stages: a row every this many steps
 

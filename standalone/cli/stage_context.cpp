@@ -30,6 +30,20 @@ void StageContext::mark_begun() {
   book_.stage_begun = true;
   book_.stage_steps_done = 0;
   book_.stage_time0_s = world_.time();
+  book_.stage_breaks = BreakTally{};
+  book_.shear_breaks.clear();
+  book_.shear_start_fabric.clear();
+}
+
+void StageContext::count_breaks() {
+  const WorldState& s = world_.state();
+  const bool shear = stage().kind == "shear";
+  const double y0 = s.bottom.y, height = s.top.y - s.bottom.y;
+  for (const BondBreak& b : s.last_breaks) {
+    ++book_.stage_breaks.by_cause[static_cast<int>(b.cause)];
+    if (shear && height > 0.0)
+      book_.shear_breaks.push_back({static_cast<float>((b.y - y0) / height), static_cast<std::uint8_t>(b.cause)});
+  }
 }
 
 std::int64_t StageContext::output_every(std::int64_t kind_default_steps) const {
@@ -45,6 +59,7 @@ StepReport StageContext::step() {
 void StageContext::after_step(std::optional<double> gamma, double gamma_max) {
   const StepReport& report = world_.last_report();
   book_.last = last_step_of(world_);
+  count_breaks();
   ++book_.stage_steps_done;
   StepTally& tally = book_.tally;
   ++tally.steps;
@@ -102,7 +117,7 @@ void StageContext::write_profile(const std::vector<Layer>& layers, double gamma,
   if (!files_.profile) return;
   const WorldState& s = world_.state();
   write_profile_rows(files_.profile->stream(), stage_index_, gamma, layers, s.bottom.y, s.top.y - s.bottom.y,
-                     x_wall);
+                     x_wall, book_.shear_breaks);
   ++book_.profile_rows;
 }
 

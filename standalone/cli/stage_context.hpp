@@ -73,7 +73,8 @@ class StageContext {
   // One time step: world.step(), then after_step().
   StepReport step();
   // After a step taken by the runner (e.g. through cemcd::advance_stage):
-  // counts, warns when NLGS hit max_iter, progress line (gamma: shear).
+  // counts (steps, the step's bond ruptures by cause), warns when NLGS hit
+  // max_iter, progress line (gamma: shear).
   void after_step(std::optional<double> gamma = std::nullopt, double gamma_max = 0.0);
 
   // Strain reference and scales of this stage's rows.
@@ -99,6 +100,9 @@ class StageContext {
 
  private:
   void at_step_end(bool stage_end);
+  // The last step's ruptures (WorldState::last_breaks) into the book: by
+  // cause for the stage, and in a shear stage each with its height.
+  void count_breaks();
 
   World& world_;
   const CaseDef& def_;

@@ -25,7 +25,7 @@ void run_protocol_stage(StageContext& ctx, const StageDef& stage) {
   }
   const Observation end = ctx.observe();
   ctx.record(end);
-  const StageEnd e{ctx.stage_index(), &stage, ctx.stage_steps_done(), book.stage_time0_s, end};
+  const StageEnd e{ctx.stage_index(), &stage, ctx.stage_steps_done(), book.stage_time0_s, end, book.stage_breaks};
   ctx.finish_stage(protocol_stage_record(world, e, ctx.case_def(), book.progress));
 }
 

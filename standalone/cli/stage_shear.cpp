@@ -1,8 +1,9 @@
 // Stage kind "shear": the top wall moves at v_wall under sigma_wall, the disks
 // touching a wall move with it (cemcd::begin_stage), up to gamma_max.
-// Rows: whenever gamma (from the stage start) passes the next multiple of
-// 0.005, or every [output] every steps; profiles at every 0.1 of gamma; both
-// at the end. Each row carries the shear band of the present profile.
+// Rows: every step while gamma is below [output] every_step_to_gamma, then
+// whenever gamma (from the stage start) passes the next multiple of 0.005,
+// or every [output] every steps; profiles at every 0.1 of gamma; both at the
+// end. Each row carries the shear band of the present profile.
 #include <cmath>
 
 #include "cemcd/analysis.hpp"
@@ -53,17 +54,20 @@ void run_shear_stage(StageContext& ctx, const StageDef& stage) {
     book.next_profile_k = 1;
     book.history.clear();
     ctx.mark_begun();
+    book.shear_start_fabric = fabric_record(world);
   }
   const StageProgress& p = book.progress;
   const double layer_height = def.output.layer_height_m.value_or(laws.d_mean);
   const std::optional<std::int64_t> every = def.output.every_steps;
+  const double every_step_to_gamma = def.output.every_step_to_gamma;
   while (!p.done) {
     const bool done = advance_stage(world, stage.spec, laws, book.progress);
     const double gamma = stage_gamma(world, p);
     ctx.after_step(gamma, stage.spec.gamma_max);
     if (done) break;
-    const bool is_row = every ? p.steps % *every == 0
-                              : gamma >= static_cast<double>(book.next_row_k) * kShearRowGamma;
+    const bool is_row = gamma < every_step_to_gamma ||
+                        (every ? p.steps % *every == 0
+                               : gamma >= static_cast<double>(book.next_row_k) * kShearRowGamma);
     const bool is_profile = gamma >= static_cast<double>(book.next_profile_k) * kProfileGamma;
     if (is_row || is_profile) {
       const Snapshot snap = snapshot(world, p, layer_height);
@@ -84,8 +88,9 @@ void run_shear_stage(StageContext& ctx, const StageDef& stage) {
   ctx.write_profile(snap.layers, gamma, snap.x_wall);
   row(ctx, snap);
   Observation end = ctx.observe();
-  const StageEnd e{ctx.stage_index(), &stage, ctx.stage_steps_done(), book.stage_time0_s, end};
-  const ShearEnd shear{snap.band, snap.band_stats, layer_height, &book.history};
+  const StageEnd e{ctx.stage_index(), &stage, ctx.stage_steps_done(), book.stage_time0_s, end, book.stage_breaks};
+  const ShearEnd shear{snap.band, snap.band_stats, layer_height, &book.history, &book.shear_breaks,
+                       &book.shear_start_fabric};
   ctx.finish_stage(shear_stage_record(world, e, def, p, shear));
 }
 

@@ -15,7 +15,8 @@ void run_steps_stage(StageContext& ctx, const StageDef& stage) {
   }
   const Observation end = ctx.observe();
   ctx.record(end);  // the stage's end (also for steps = 0)
-  StageEnd e{ctx.stage_index(), &stage, ctx.stage_steps_done(), ctx.book().stage_time0_s, end};
+  StageEnd e{ctx.stage_index(), &stage, ctx.stage_steps_done(), ctx.book().stage_time0_s, end,
+             ctx.book().stage_breaks};
   ctx.finish_stage(steps_stage_record(ctx.world(), e));
 }
 

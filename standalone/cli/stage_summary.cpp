@@ -23,6 +23,31 @@ const char* const kBandNote =
     "is the slab of height H centred on (y_10 + y_90) / 2, clipped to the sample; a homogeneous shear gives "
     "H = the sample height";
 
+const char* const kCauseNames[kBreakCauses] = {"tension", "sliding", "rolling", "mixed", "stuck"};
+
+ordered_json breaks_json(const BreakTally& b) {
+  ordered_json j;
+  for (int c = 0; c < kBreakCauses; ++c) j[kCauseNames[c]] = quantity(b.by_cause[c], "dimensionless");
+  j["total"] = quantity(b.total(), "dimensionless");
+  return j;
+}
+
+const char* const kBreaksNote =
+    "bonds that left Omega in the stage, by what they did in that step (their impulses against the thresholds, "
+    "relative 1e-9): tension = open at the tensile threshold f_a; sliding = at the Coulomb bound; rolling = at "
+    "the rolling bound (with mu_r = 0 rolling is free: a bond below the tensile and sliding bounds); mixed = "
+    "sliding and rolling; stuck = below every threshold (the creep the solve's tolerance leaves, or both sides "
+    "driven)";
+
+ordered_json fabric_part(const FabricPart& f) {
+  ordered_json j;
+  j["n"] = quantity(f.n, "dimensionless");
+  j["counts"] = quantity(f.counts, "dimensionless");
+  j["anisotropy"] = quantity(f.anisotropy, "dimensionless");
+  j["direction"] = quantity(f.direction_deg, "degrees");
+  return j;
+}
+
 ordered_json common(const World& world, const StageEnd& e) {
   const Observation& f = e.final_state;
   ordered_json j;
@@ -41,6 +66,8 @@ ordered_json common(const World& world, const StageEnd& e) {
   j["n_contacts"] = quantity(f.n_contacts, "dimensionless");
   j["n_bonded"] = quantity(f.n_bonded, "dimensionless");
   j["y_wall"] = quantity(f.y_wall_m, "m");
+  j["bond_breaks"] = breaks_json(e.breaks);
+  j["bond_breaks_note"] = kBreaksNote;
   return j;
 }
 
@@ -75,6 +102,21 @@ Equilibrium equilibrium_figures(const World& world, const StageProgress& p, doub
   return e;
 }
 
+std::string fabric_record(const World& world) {
+  const Fabric f = contact_fabric(world);
+  ordered_json j;
+  j["sectors"] = quantity(f.sectors, "dimensionless");
+  j["sector_width"] = quantity(180.0 / f.sectors, "degrees");
+  j["bonded"] = fabric_part(f.bonded);
+  j["unbonded"] = fabric_part(f.unbonded);
+  j["all"] = fabric_part(f.all);
+  j["note"] =
+      "disk-disk contacts (World::contacts()) by the orientation of their normal, folded into [0, 180) degrees "
+      "from the x axis, counted per sector k = [k, k + 1) sector_width; anisotropy a = 2 (F_1 - F_2) of "
+      "F = <n n^T> (distribution ~ (1 + a cos 2(theta - direction)) / pi)";
+  return j.dump();
+}
+
 std::string steps_stage_record(const World& world, const StageEnd& end) { return common(world, end).dump(); }
 
 std::string protocol_stage_record(const World& world, const StageEnd& end, const CaseDef& def,
@@ -101,6 +143,7 @@ std::string protocol_stage_record(const World& world, const StageEnd& end, const
     j["equilibrium"] = std::move(eq);
     j["eps_p"] = quantity(end.final_state.eps_p, "dimensionless");
   }
+  j["fabric"] = ordered_json::parse(fabric_record(world));
   return j.dump();
 }
 
@@ -127,9 +170,14 @@ std::string shear_stage_record(const World& world, const StageEnd& end, const Ca
   j["d_eps_p"] = quantity_if(y.found, y.d_eps_p, "dimensionless");
   j["d_eps_q"] = quantity_if(y.found, y.d_eps_q, "dimensionless");
   j["dilatancy_angle"] = quantity_if(y.found && y.d_eps_q != 0.0, y.psi_deg, "degrees");
+  j["max_q_star"] = quantity_if(y.found, y.max_q_star, "dimensionless");
+  j["max_eps_q"] = quantity_if(y.found, y.max_eps_q, "dimensionless");
+  j["max_gamma"] = quantity_if(y.found, y.max_gamma, "dimensionless");
   j["yield_note"] =
-      "yield = peak of q* against eps_q over the stage's series rows; (d_eps_p, d_eps_q) over [peak, peak + 0.005 "
-      "of eps_q]; psi = asin(-d_eps_p / d_eps_q) (compression positive, so psi > 0 is dilation)";
+      "yield = the first (rigid) peak of q* against eps_q over the stage's series rows: the first row whose q* is "
+      "at least every earlier row's and is not exceeded within the next 0.005 of eps_q (max_q_star: the largest "
+      "q* of the stage); (d_eps_p, d_eps_q) over [peak, peak + 0.005 of eps_q]; psi = asin(-d_eps_p / d_eps_q) "
+      "(compression positive, so psi > 0 is dilation)";
 
   const double gamma_from = 0.6 * spec.gamma_max;
   const SteadyState ss = steady_state(h, gamma_from);
@@ -155,6 +203,26 @@ std::string shear_stage_record(const World& world, const StageEnd& end, const Ca
       inertia_number(p.v_wall, b.valid ? b.thickness : height, d, p.sigma_wall, world.state().density),
       "dimensionless");
   j["inertia_note"] = "I = v_wall / H * <d> / sqrt(|sigma_wall| / rho), H the final band thickness";
+
+  // The ruptures inside the final band, placed by their height in the sample then.
+  BreakTally in_band, outside;
+  if (shear.breaks) {
+    const double y0 = world.state().bottom.y, height = world.state().top.y - y0;
+    const double lo = height > 0.0 ? (b.y_lo - y0) / height : 0.0, hi = height > 0.0 ? (b.y_hi - y0) / height : 0.0;
+    for (const ShearBreak& r : *shear.breaks) {
+      const bool inside = b.valid && r.height >= lo && r.height <= hi;
+      ++(inside ? in_band : outside).by_cause[r.cause];
+    }
+  }
+  j["bond_breaks_in_band"] = breaks_json(in_band);
+  j["bond_breaks_outside_band"] = breaks_json(outside);
+  j["bond_breaks_band_note"] =
+      "the stage's ruptures whose contact point was, at the rupture, inside the final band's slab [band_y_lo, "
+      "band_y_hi] as a fraction of the sample's height ((y - y_bottom) / (y_top - y_bottom) then against the "
+      "band's now), and the others";
+  if (shear.start_fabric && !shear.start_fabric->empty())
+    j["fabric_start"] = ordered_json::parse(*shear.start_fabric);
+  j["fabric"] = ordered_json::parse(fabric_record(world));
   return j.dump();
 }
 

@@ -100,9 +100,30 @@ SlabStats slab_stats(const std::vector<Layer>& layers, double y_lo, double y_hi)
 YieldPoint find_yield(const std::vector<ShearSample>& h, double window) {
   YieldPoint y;
   if (h.size() < 2) return y;
-  std::size_t peak = 0;
+  std::size_t largest = 0;
   for (std::size_t k = 1; k < h.size(); ++k)
-    if (h[k].q_star > h[peak].q_star) peak = k;
+    if (h[k].q_star > h[largest].q_star) largest = k;
+  y.max_q_star = h[largest].q_star;
+  y.max_eps_q = h[largest].eps_q;
+  y.max_gamma = h[largest].gamma;
+  // The first running maximum that the next window of eps_q does not exceed
+  // (the largest q* qualifies, so there is always one).
+  std::size_t peak = largest;
+  double best = -INFINITY;
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    if (!(h[k].q_star >= best)) continue;
+    best = h[k].q_star;
+    bool exceeded = false;
+    for (std::size_t j = k + 1; j < h.size() && h[j].eps_q - h[k].eps_q <= window; ++j)
+      if (h[j].q_star > h[k].q_star) {
+        exceeded = true;
+        break;
+      }
+    if (!exceeded) {
+      peak = k;
+      break;
+    }
+  }
   y.found = true;
   y.q_star = h[peak].q_star;
   y.p_star = h[peak].p_star;
@@ -123,6 +144,51 @@ YieldPoint find_yield(const std::vector<ShearSample>& h, double window) {
   if (std::abs(y.d_eps_q) > 0.0)
     y.psi_deg = std::asin(std::clamp(-y.d_eps_p / y.d_eps_q, -1.0, 1.0)) * 180.0 / M_PI;
   return y;
+}
+
+namespace {
+
+// Second-order fabric of a set of normals from its sums of nx^2, nx ny, ny^2.
+void finish_fabric(FabricPart& f, double xx, double xy, double yy) {
+  if (f.n == 0) return;
+  xx /= f.n;
+  xy /= f.n;
+  yy /= f.n;
+  f.anisotropy = 4.0 * std::sqrt(0.25 * (xx - yy) * (xx - yy) + xy * xy);  // 2 (F_1 - F_2)
+  double dir = 0.5 * std::atan2(2.0 * xy, xx - yy) * 180.0 / M_PI;
+  if (dir < 0.0) dir += 180.0;
+  f.direction_deg = dir;
+}
+
+}  // namespace
+
+Fabric contact_fabric(const World& world, int sectors) {
+  Fabric f;
+  f.sectors = std::max(1, sectors);
+  for (FabricPart* part : {&f.bonded, &f.unbonded, &f.all}) part->counts.assign(f.sectors, 0);
+  double sums[3][3] = {};  // bonded, unbonded, all: xx, xy, yy
+  for (const ContactView& c : world.contacts()) {
+    if (c.j < 0) continue;  // disk-wall contacts are the walls' orientation, not the packing's
+    double deg = std::atan2(c.n.y, c.n.x) * 180.0 / M_PI;
+    if (deg < 0.0) deg += 180.0;
+    if (deg >= 180.0) deg -= 180.0;
+    const int k = std::clamp(static_cast<int>(deg / 180.0 * f.sectors), 0, f.sectors - 1);
+    const int side = c.bonded ? 0 : 1;
+    FabricPart& part = c.bonded ? f.bonded : f.unbonded;
+    ++part.counts[k];
+    ++part.n;
+    ++f.all.counts[k];
+    ++f.all.n;
+    for (int s : {side, 2}) {
+      sums[s][0] += c.n.x * c.n.x;
+      sums[s][1] += c.n.x * c.n.y;
+      sums[s][2] += c.n.y * c.n.y;
+    }
+  }
+  finish_fabric(f.bonded, sums[0][0], sums[0][1], sums[0][2]);
+  finish_fabric(f.unbonded, sums[1][0], sums[1][1], sums[1][2]);
+  finish_fabric(f.all, sums[2][0], sums[2][1], sums[2][2]);
+  return f;
 }
 
 SteadyState steady_state(const std::vector<ShearSample>& h, double gamma_from) {

@@ -112,8 +112,40 @@ void shift_zone_if_stuck(const WorldState& s, Contact& c, const Constraint& con,
   c.creep_r = static_cast<float>(c.creep_r + (now.y - before.y));
 }
 
+BreakCause rupture_cause(const Contact& c, const Constraint* con, const SolveLaws& laws) {
+  if (con == nullptr || con->a < 0) return BreakCause::Stuck;
+  const ContactBounds b = contact_bounds(c, *con, laws);
+  const double* P = c.impulse;
+  const double S = P[0] + b.fa;
+  const double eps = 1e-9;
+  if (S <= eps * (b.fa + std::abs(P[0]))) return BreakCause::Tension;
+  const bool slide = std::abs(P[1]) >= (1.0 - eps) * b.mu * S;
+  const bool roll = b.mur > 0.0 ? std::abs(P[2]) >= (1.0 - eps) * b.mur * S : !slide;
+  if (slide && roll) return BreakCause::Mixed;
+  if (slide) return BreakCause::Sliding;
+  return roll ? BreakCause::Rolling : BreakCause::Stuck;
+}
+
+namespace {
+
+// Where and how a bond broke (its contact point: the middle of the gap).
+BondBreak break_record(const WorldState& s, const Contact& c, BreakCause cause) {
+  const PairGeometry g = pair_geometry(s, c);
+  const double from_i = g.ri + 0.5 * g.gap;  // wall: the gap is the disk's surface to the wall
+  BondBreak b;
+  b.x = s.disks.x[c.i] + from_i * g.nx;
+  b.y = s.disks.y[c.i] + from_i * g.ny;
+  b.nx = static_cast<float>(g.nx);
+  b.ny = static_cast<float>(g.ny);
+  b.cause = cause;
+  return b;
+}
+
+}  // namespace
+
 int break_bonds(WorldState& s, const std::vector<Constraint>* cs) {
   int broken = 0;
+  s.last_breaks.clear();
   const SolveLaws laws = solve_laws(s);
   const bool have_cs = cs && cs->size() == s.contacts.size();
   for (std::size_t k = 0; k < s.contacts.size(); ++k) {
@@ -126,6 +158,8 @@ int break_bonds(WorldState& s, const std::vector<Constraint>* cs) {
     if (have_cs && s.kinetics.rupture == BondRupture::Plastic) shift_zone_if_stuck(s, c, (*cs)[k], laws);
     const double l = c.j < 0 ? 2.0 * s.disks.r[c.i] : s.disks.r[c.i] + s.disks.r[c.j];
     if (bond_displacement(s, c) > s.kinetics.omega * l) {
+      // Classified on the step's impulses, before the contact takes the unbonded law.
+      s.last_breaks.push_back(break_record(s, c, rupture_cause(c, have_cs ? &(*cs)[k] : nullptr, laws)));
       c.bonded = 0;  // for good: the contact takes the unbonded (residual) law
       ++broken;
     }

@@ -118,8 +118,8 @@ TEST(cli_checkpoint, SolverMethodNeedsVersion9) {
   def.solver.newton_max_solves = 12;
   World w(def);
   const std::string v9 = cli::encode_checkpoint(1, w.state(), RunBook{});
-  EXPECT_EQ(static_cast<unsigned char>(v9[8]), cli::kCheckpointVersion);
-  EXPECT_EQ(cli::kCheckpointVersion, 9u);
+  EXPECT_EQ(static_cast<unsigned char>(v9[8]), cli::kVersionWithoutBreaks);
+  EXPECT_EQ(cli::kVersionWithoutBreaks, 9u);
   const SolverSettings s = cli::decode_checkpoint(v9).world.solver;
   EXPECT_EQ(s.method, SolverMethod::Newton);
   EXPECT_EQ(s.velocity_tol, 3e-5);

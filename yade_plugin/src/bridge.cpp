@@ -22,10 +22,10 @@ template <class T>
 constexpr bool plain = std::is_trivially_copyable_v<T>;
 static_assert(plain<Vec2> && plain<ContactLaw> && plain<BondKinetics> && plain<SolverSettings> && plain<SolverBody> &&
               plain<ExternalLoad> && plain<Wall> && plain<Contact> && plain<Counters> && plain<StageSpec> &&
-              plain<ProtocolState> && plain<ProtocolLaws>);
+              plain<ProtocolState> && plain<ProtocolLaws> && plain<BondBreak>);
 static_assert(sizeof(Disks) == 8 * 24, "cemcd::Disks changed: update yade_plugin/src/bridge.cpp");
 static_assert(sizeof(WorldState) == 16 + 8 + 8 + 8 + 2 * sizeof(Wall) + 2 * sizeof(ContactLaw) + sizeof(BondKinetics) +
-                                        sizeof(SolverSettings) + sizeof(Disks) + 24 + sizeof(Counters),
+                                        sizeof(SolverSettings) + sizeof(Disks) + 24 + sizeof(Counters) + 24,
               "cemcd::WorldState changed: update yade_plugin/src/bridge.cpp");
 static_assert(sizeof(StageProgress) == 144, "cemcd::StageProgress changed: update yade_plugin/src/bridge.cpp");
 
@@ -95,6 +95,7 @@ void state_io(IO& io, S& s) {
   disks_io(io, s.disks);
   io.vec(s.contacts);
   io.pod(s.counters);
+  io.vec(s.last_breaks);
 }
 
 template <class IO, class P>
@@ -139,7 +140,7 @@ std::string layout_signature() {
          std::to_string(sizeof(Wall)) + "s" + std::to_string(sizeof(SolverSettings)) + "n" +
          std::to_string(sizeof(Counters)) + "l" + std::to_string(sizeof(ContactLaw)) + "k" +
          std::to_string(sizeof(BondKinetics)) + "p" + std::to_string(sizeof(StageSpec)) + "L" +
-         std::to_string(sizeof(ProtocolLaws)) + ":";
+         std::to_string(sizeof(ProtocolLaws)) + "x" + std::to_string(sizeof(BondBreak)) + ":";
 }
 
 std::string encode(const EngineSnapshot& s) {

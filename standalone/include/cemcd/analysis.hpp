@@ -53,16 +53,41 @@ struct ShearSample {
   double gamma = 0.0, eps_p = 0.0, eps_q = 0.0, p_star = 0.0, q_star = 0.0;
 };
 
-// Yield point = peak of q* against eps_q (paper Sec. IV A 4); the plastic
-// strain increment at yield is taken over the window [peak, peak + d_eps_q]
-// (rigid-plastic: the strains at yield are plastic); psi = asin(d eps_p / d eps_q).
+// Yield point = the first (rigid) peak of q* against eps_q (paper Sec. IV A
+// 4: q* rises to a peak with almost no strain, then softens): the first row
+// whose q* is at least that of every row before it and is not exceeded by any
+// row up to window_eps_q of eps_q after it. A later, larger q* (a sample
+// compacting after its collapse) is not the yield point; it is reported apart
+// (max_*). The plastic strain increment at yield is taken over the window
+// [peak, peak + window_eps_q] (rigid-plastic: the strains at yield are
+// plastic); psi = asin(-d eps_p / d eps_q) (dilation positive).
 struct YieldPoint {
   bool found = false;
   double q_star = 0.0, p_star = 0.0, eps_q = 0.0, eps_p = 0.0, gamma = 0.0;
   double d_eps_p = 0.0, d_eps_q = 0.0;  // plastic increment at yield
   double psi_deg = 0.0;                 // dilatancy angle, degrees (dilation positive)
+  double max_q_star = 0.0, max_eps_q = 0.0, max_gamma = 0.0;  // the largest q* of the record, where
 };
 YieldPoint find_yield(const std::vector<ShearSample>& history, double window_eps_q = 0.005);
+
+// The polar distribution of contact orientations (paper Fig. 8 insets) of the
+// disk-disk contacts that World::contacts() lists: the angle of the normal,
+// folded into [0, 180) degrees (n and -n are one orientation), counted in
+// `sectors` equal sectors, bonded and unbonded apart; and the second-order
+// fabric of each set, F = <n n^T>: anisotropy a = 2 (F_1 - F_2) (the
+// distribution ~ (1 + a cos 2(theta - theta_a)) / pi; 0 isotropic, 2 all one
+// orientation) and its major direction theta_a in [0, 180) degrees.
+struct FabricPart {
+  std::vector<int> counts;  // per sector, sector k = [k, k + 1) * 180 / sectors degrees
+  int n = 0;
+  double anisotropy = 0.0;      // dimensionless; 0 without contacts
+  double direction_deg = 0.0;   // degrees from the x axis, counterclockwise
+};
+struct Fabric {
+  int sectors = 0;
+  FabricPart bonded, unbonded, all;
+};
+Fabric contact_fabric(const World& world, int sectors = 18);
 
 // Mean of q*, p*, q*/p* over gamma >= gamma_from (steady state).
 struct SteadyState {

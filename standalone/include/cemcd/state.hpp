@@ -109,6 +109,23 @@ struct Counters {
   std::int64_t next_reorder = 0;       // rebuild count at which bodies are next sorted into cell order
 };
 
+// What a bond was doing in the step it left Omega (paper Sec. II B 3), read
+// off that step's impulses against its thresholds: opening at the tensile
+// threshold f_a, sliding at the Coulomb bound, rolling at the rolling bound,
+// sliding and rolling both, or none of them (it left Omega below every
+// threshold: the creep the solve's tolerance leaves, or both sides driven).
+enum class BreakCause : std::uint8_t { Tension = 0, Sliding = 1, Rolling = 2, Mixed = 3, Stuck = 4 };
+inline constexpr int kBreakCauses = 5;
+
+// One rupture of the last step: where and how (16 + 8 + 8 bytes, no padding).
+struct BondBreak {
+  double x = 0.0, y = 0.0;      // contact point at the rupture (middle of the gap, x unwrapped), m
+  float nx = 0.0f, ny = 0.0f;   // unit normal i -> j
+  BreakCause cause = BreakCause::Stuck;
+  std::uint8_t reserved[7] = {0, 0, 0, 0, 0, 0, 0};
+};
+static_assert(sizeof(BondBreak) == 32, "BondBreak: no padding");
+
 struct WorldState {
   Vec2 gravity{0.0, 0.0};
   double density = 2600.0;
@@ -121,6 +138,9 @@ struct WorldState {
   Disks disks;
   std::vector<Contact> contacts;  // sorted by (i, j, shift)
   Counters counters;
+  // The bonds the last step broke (break_bonds fills it anew each step): a
+  // run reads it after the step to count the ruptures by cause and place.
+  std::vector<BondBreak> last_breaks;
 };
 
 }  // namespace cemcd
