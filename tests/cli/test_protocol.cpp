@@ -35,7 +35,8 @@ const std::vector<std::string> kSeriesSpecColumns = {
     "step", "time", "stage", "gamma", "p_star", "q_star", "sxx", "syy", "sxy", "eps_p", "eps_q",
     "void_ratio", "y_wall", "x_wall", "n_contacts", "n_bonded", "kappa", "iterations"};
 const char* const kProfileHeader =
-    "stage,gamma,layer,y_lo,y_hi,y_over_ywall,x_over_xwall,void_ratio,kappa,n_disks,n_contacts,n_bonded";
+    "stage,gamma,layer,y_lo,y_hi,y_over_ywall,x_over_xwall,void_ratio,kappa,n_disks,n_contacts,n_bonded,"
+    "broken_tension,broken_sliding,broken_rolling,broken_mixed,broken_stuck";
 constexpr int kDisks = 64;
 constexpr double kGammaMax = 0.25;
 
