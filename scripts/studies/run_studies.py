@@ -262,6 +262,15 @@ def lock_out(out: Path):
     return f
 
 
+def recorded_protocol(out: Path) -> str | None:
+    """The protocol OUT/study.json says the folder was made with: its "protocol", "v1" if it has none (made
+    before protocols had names), None without a study.json."""
+    path = out / "study.json"
+    if not path.exists():
+        return None
+    return json.loads(path.read_text()).get("protocol", "v1")
+
+
 def _sigterm(signum, frame):
     raise KeyboardInterrupt
 
@@ -270,6 +279,9 @@ def main(argv=None) -> int:
     signal.signal(signal.SIGTERM, _sigterm)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scale", choices=sorted(studies.SCALES), required=True)
+    ap.add_argument("--protocol", choices=sorted(studies.PROTOCOLS), default=None,
+                    help="how the samples and steady shears are made (studies.PROTOCOLS); default: the one OUT/"
+                         "study.json records (v1 for a folder made before protocols had names), else the scale's")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", type=Path, default=None, help="default: results/SCALE")
     ap.add_argument("--only", nargs="+", default=None,
@@ -294,7 +306,11 @@ def main(argv=None) -> int:
                          "those runs where they stopped; changes nothing")
     a = ap.parse_args(argv)
     out = (a.out or ROOT / "results" / a.scale).resolve()
-    all_runs = studies.build_runs(a.scale)
+    recorded = recorded_protocol(out)
+    protocol = studies.protocol_of(a.scale, a.protocol or recorded)
+    if recorded and protocol != recorded:
+        log(f"note  {out} was made with protocol {recorded}; its runs of other cases are remade under {protocol}")
+    all_runs = studies.build_runs(a.scale, protocol)
     runs = studies.select(all_runs, a.only)
     deps = {r.name: r.deps for r in all_runs}
     if a.resume_files:
@@ -312,8 +328,8 @@ def main(argv=None) -> int:
         lock = lock_out(out)  # noqa: F841 (held until the process ends)
         if lock is None:
             return 1
-    studies.write_cases(all_runs, out, a.scale)  # all cases and the full manifest
-    log(f"study '{a.scale}': {len(runs)} runs, cases in {out / 'cases'}, --jobs {a.jobs}")
+    studies.write_cases(all_runs, out, a.scale, protocol)  # all cases and the full manifest
+    log(f"study '{a.scale}' (protocol {protocol}): {len(runs)} runs, cases in {out / 'cases'}, --jobs {a.jobs}")
     ok = True
     if not a.no_run:
         if not a.cemcd.exists():

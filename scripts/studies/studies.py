@@ -70,11 +70,69 @@ CONV_YIELD = {"n": 400, "sigma": 0.02, "gamma_max": 0.01, "base": [YIELD_STEP_FR
 # at tol 1e-6). With "plastic" (same runs) kappa is 0.77 / 0.80 at 0.002 / 0.001 and tol 1e-5, as the
 # displacement measure's at tol 1e-6; both measures agree in the converged model, where a sticking bond does
 # not move. The yield and Fig. 19 tests keep the SPEC's measure at their smaller dt (conv_yield study).
-STEADY_CONTACT = {"rupture": "plastic"}
+STEADY_CONTACT = {"rupture": "plastic"}  # protocol v1's (PROTOCOLS below)
+
+# How the samples and the steady shears are made. A study folder records the protocol it was made with
+# (OUT/study.json "protocol"; run_studies.py --protocol chooses, a folder made before protocols had names
+# is "v1"). Each protocol lists where it departs from the paper (Sec. III) and why; report.py prints that.
+PROTOCOLS = {
+    # What results/paper-study ran (10,000 disks), and what results/small runs: a scale-down that reproduces
+    # bit for bit the runs it made.
+    "v1": {
+        "densify_from": "previous",      # each densified sample from the one at the previous sigma*
+        "aggregate_max_time": 200.0,     # s: the aggregation stops at its criterion or here
+        "steady_rupture": "plastic",     # contact.rupture of the cemented steady shears
+        "variant_rupture": "displacement",  # ... beside them, at the scale's steady_spec_rupture_sigma
+        "variant_sigma": "steady_spec_rupture_sigma",
+        "steady_every_step_to_gamma": 0.0,  # no rows every step at the shear's start
+        "scale": {},                     # per-scale overrides of SCALES
+        "departures": [
+            "densification along one loading path: each densified sample starts from the one at the previous "
+            "sigma*, not from the finished aggregate (it settles faster; the paper densifies each sample from "
+            "the aggregate)",
+            "the aggregation stops at max_time = 200 s of simulated time (it timed out at 10,000 disks with the "
+            "kinetic energy at 2.6e-3 of its start, above its ke_ratio 1e-3)",
+            "the cemented steady shears count towards Omega only a bond's motion in steps at a threshold "
+            "(contact.rupture = plastic): with the paper's displacement rule the creep the NLGS tolerance leaves "
+            "breaks sticking bonds and kappa moved with dt and tol (results/conv-long); the paper's rule ran "
+            "beside them at sigma* 0.02 only",
+            "the steady shears end at gamma = 2.5 (the paper's), where the volume at sigma* 0.02 still moves",
+            "the steady shears write a row every 0.005 of gamma: their rigid initial peak (within ~1e-4 of "
+            "eps_q) falls between rows",
+        ],
+    },
+    # The paper's protocol (Sec. III) where v1 departs from it. Defined here, to be run once the solver makes
+    # 10,000-disk shears to gamma 4 affordable.
+    "paper": {
+        "densify_from": "aggregate",
+        # The paper runs the aggregation "until their velocity finally vanishes": to its own criterion (ke_ratio
+        # 1e-3); max_time is only a bound against a run that never settles.
+        "aggregate_max_time": 5000.0,
+        "steady_rupture": "displacement",   # the paper's rule (SPEC 1: every motion counts towards Omega)
+        "variant_rupture": "plastic",       # ... and the studies' plastic measure beside it at every sigma*
+        "variant_sigma": "steady_sigma",
+        "steady_every_step_to_gamma": 0.01,  # the rigid peak of a steady shear comes within ~1e-4 of eps_q
+        "scale": {
+            "paper": {
+                # The volume at sigma* 0.02 still moves at gamma 2.5 (v1): to 4, the steady state over
+                # gamma >= 0.6 gamma_max = 2.4.
+                "steady_gamma_max": 4.0,
+                # Looser and denser samples, towards the paper's e range 0.213-0.775 (Fig. 19): v1's
+                # 0.01-1 gave e 0.323-0.568.
+                "densify_sigma": [0.001, 0.003, 0.01, 0.03, 0.1, 0.3, 1.0, 3.0],
+            },
+        },
+        "departures": [
+            "the tests' time step and NLGS tolerance are this model's choice (the paper states neither): see the "
+            "convergence studies",
+        ],
+    },
+}
 
 SCALES = {
     # Fits in ~30 min on 2 shared cores (measured: see the report).
     "small": {
+        "protocol": "v1",
         "n": 1024,
         # Densification: equilibrium when the rms speed < 1e-2 v_ref (default 1e-3), at most 100 s:
         # the default criterion is not met within 200 s at sigma* = 0.01 and dominated the cost.
@@ -101,6 +159,7 @@ SCALES = {
     },
     # The paper's: 10000 disks (hours; resumable).
     "paper": {
+        "protocol": "paper",
         "n": 10000,
         # The small scale's criteria (measured at 10000 disks: aggregation + densification at sigma* = 0.01 with
         # these took 1,034 s on a loaded machine; the default speed_tol 1e-3 was not met after 3,300 s).
@@ -254,8 +313,28 @@ def _yield_case(src: str, sigma: float, P: dict, sf: float, n: int) -> dict:
     return _from_case(src, "cem", stages, TEST_SOLVER, rows_every_step=True)
 
 
-def build_runs(scale: str) -> list[Run]:
-    P = SCALES[scale]
+def protocol_of(scale: str, protocol: str | None = None) -> str:
+    """The protocol a study of `scale` uses: `protocol`, else the scale's default."""
+    name = protocol or SCALES[scale]["protocol"]
+    if name not in PROTOCOLS:
+        raise SystemExit(f"studies: protocol {name!r}: not one of {', '.join(PROTOCOLS)}")
+    return name
+
+
+def params(scale: str, protocol: str | None = None) -> dict:
+    """The numbers of a study: the scale's, with the protocol's overrides for that scale."""
+    name = protocol_of(scale, protocol)
+    return {**SCALES[scale], **PROTOCOLS[name]["scale"].get(scale, {}), "protocol": name}
+
+
+def _rupture_contact(rupture: str) -> dict | None:
+    """The [contact] table of a cemented shear with this rupture measure (none: the SPEC's displacement)."""
+    return None if rupture == "displacement" else {"rupture": rupture}
+
+
+def build_runs(scale: str, protocol: str | None = None) -> list[Run]:
+    P = params(scale, protocol)
+    Q = PROTOCOLS[P["protocol"]]
     n = P["n"]
     sf = P["shear_step_fraction"]
     sf_yield = P["yield_step_fraction"]
@@ -266,14 +345,17 @@ def build_runs(scale: str) -> list[Run]:
         agg = f"agg_{mat}"
         case = {"sample": {"n": n, "seed": 1}, "solver": dict(CONSTRUCTION_SOLVER)}
         case.update(_laws(mat))
-        case["stage"] = [{"kind": "aggregate", "ke_ratio": 1e-3, "max_time": 200.0}]
+        case["stage"] = [{"kind": "aggregate", "ke_ratio": 1e-3, "max_time": Q["aggregate_max_time"]}]
         case["output"] = {"checkpoint_every": 5000}
         runs.append(Run(agg, "samples", case, [], {"material": mat, "kind": "aggregate"}))
-        # One loading path: the sample densified at sigma*_k starts from the one at sigma*_(k-1) (the
+        # v1, one loading path: the sample densified at sigma*_k starts from the one at sigma*_(k-1) (the
         # aggregate for the first), as an oedometric loading in steps; it settles much faster than a
-        # loose aggregate loaded at once, and e(sigma*) is then the loading curve of Fig. 8.
+        # loose aggregate loaded at once, and e(sigma*) is then the loading curve of Fig. 8. The paper's
+        # protocol densifies each sample from the finished aggregate.
         prev = agg
         for s in sorted(P["densify_sigma"]):
+            if Q["densify_from"] == "aggregate":
+                prev = agg
             name = f"dens_{mat}_s{fmt_sigma(s)}"
             case = _from_case(prev, mat, [{"kind": "densify", "sigma_star": s, **P["densify"]}],
                               CONSTRUCTION_SOLVER, 5000)
@@ -296,22 +378,31 @@ def build_runs(scale: str) -> list[Run]:
         runs.append(Run(name, "yield", _yield_case(ref["cem"], s, P, sf_yield, n), [ref["cem"]],
                         {"material": "cem", "sigma_star": s, "densify_sigma": 0.01}))
 
-    # (d) steady state: confine + long shear; the cohesionless reference too.
+    # (d) steady state: confine + long shear; the cohesionless reference too. The cemented ones with the
+    # protocol's rupture measure (v1: STEADY_CONTACT, plastic; the paper's: displacement, the SPEC's).
+    def steady_case(mat: str, s: float, rupture: str | None) -> dict:
+        stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
+        solver = COH_STEADY_SOLVER if mat == "coh" else TEST_SOLVER
+        case = _from_case(ref[mat], mat, stages, solver, P.get("steady_checkpoint_every", 20000),
+                          contact=_rupture_contact(rupture) if rupture else None)
+        if Q["steady_every_step_to_gamma"] > 0:
+            case["output"]["every_step_to_gamma"] = Q["steady_every_step_to_gamma"]
+        return case
+
     for mat, sigmas in (("cem", P["steady_sigma"]), ("coh", P["steady_coh_sigma"])):
         for s in sigmas:
             name = f"steady_{mat}_s{fmt_sigma(s)}"
-            stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
-            solver = COH_STEADY_SOLVER if mat == "coh" else TEST_SOLVER
-            case = _from_case(ref[mat], mat, stages, solver, P.get("steady_checkpoint_every", 20000),
-                              contact=STEADY_CONTACT if mat == "cem" else None)
-            runs.append(Run(name, "steady", case, [ref[mat]],
-                            {"material": mat, "sigma_star": s, "densify_sigma": 0.01}))
-    # The same cemented shear with the SPEC's rupture measure: beside the steady shears, not among them.
-    for s in P.get("steady_spec_rupture_sigma", []):
-        stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
-        case = _from_case(ref["cem"], "cem", stages, TEST_SOLVER, P.get("steady_checkpoint_every", 20000))
-        runs.append(Run(f"steady_cem_s{fmt_sigma(s)}_displacement", "steady_rupture", case, [ref["cem"]],
-                        {"material": "cem", "sigma_star": s, "densify_sigma": 0.01, "rupture": "displacement"}))
+            meta = {"material": mat, "sigma_star": s, "densify_sigma": 0.01}
+            if mat == "cem":
+                meta["rupture"] = Q["steady_rupture"]
+            runs.append(Run(name, "steady", steady_case(mat, s, Q["steady_rupture"] if mat == "cem" else None),
+                            [ref[mat]], meta))
+    # The same cemented shear with the other rupture measure: beside the steady shears, not among them.
+    variant = Q["variant_rupture"]
+    for s in P.get(Q["variant_sigma"], []):
+        runs.append(Run(f"steady_cem_s{fmt_sigma(s)}_{variant}", "steady_rupture", steady_case("cem", s, variant),
+                        [ref["cem"]], {"material": "cem", "sigma_star": s, "densify_sigma": 0.01,
+                                       "rupture": variant}))
 
     # (e) Fig. 19: yield surfaces of denser samples (0.01: the yield tests above).
     for dens, sigmas in P["surface"].items():
@@ -343,7 +434,7 @@ def build_runs(scale: str) -> list[Run]:
                 # Its peak q* comes within a few steps, as in the yield tests. "conv" checks the steady
                 # shears' settings, so it has their rupture measure; "conv_yield" the yield tests'.
                 case = _from_case(src, "cem", stages, solver, rows_every_step=True,
-                                  contact=STEADY_CONTACT if study == "conv" else None)
+                                  contact=_rupture_contact(Q["steady_rupture"]) if study == "conv" else None)
                 runs.append(Run(name, study, case, [src],
                                 {"material": "cem", "seed": seed, "step_fraction": f, "tol": tol,
                                  "sigma_star": C["sigma"]}))
@@ -389,7 +480,7 @@ def select(runs: list[Run], only: list[str] | None) -> list[Run]:
     return [r for r in runs if r.name in wanted]
 
 
-def write_cases(runs: list[Run], out: Path, scale: str) -> None:
+def write_cases(runs: list[Run], out: Path, scale: str, protocol: str | None = None) -> None:
     (out / "cases").mkdir(parents=True, exist_ok=True)
     for r in runs:
         header = f"cemcd study '{r.study}' ({scale} scale), run {r.name}; written by scripts/studies/run_studies.py"
@@ -397,7 +488,11 @@ def write_cases(runs: list[Run], out: Path, scale: str) -> None:
         path = out / "cases" / f"{r.name}.toml"
         if not path.exists() or path.read_text() != text:  # keep the file (and its mtime) when unchanged
             path.write_text(text)
-    manifest = {"scale": scale, "params": {k: v for k, v in SCALES[scale].items() if k != "surface"},
-                "surface": {f"{k:g}": v for k, v in SCALES[scale]["surface"].items()},
+    P = params(scale, protocol)
+    Q = PROTOCOLS[P["protocol"]]
+    manifest = {"scale": scale, "protocol": P["protocol"],
+                "protocol_def": {k: v for k, v in Q.items() if k != "scale"},
+                "params": {k: v for k, v in P.items() if k != "surface"},
+                "surface": {f"{k:g}": v for k, v in P["surface"].items()},
                 "runs": [{"name": r.name, "study": r.study, "deps": r.deps, "meta": r.meta} for r in runs]}
     (out / "study.json").write_text(json.dumps(manifest, indent=1) + "\n")
