@@ -25,7 +25,11 @@ GROUPS = ("table1", "model", "construction", "densification", "shear", "k0",
 REQUIRED = ("id", "quantity", "value", "unit", "kind", "conditions", "source",
             "how_read", "check")
 OPTIONAL = ("tolerance", "tolerance_note", "min", "max", "role", "derived",
-            "notes")
+            "notes", "verdict")
+# "verdict": how report.py judges the entry: criterion (text), and where the
+# criterion has a number, tolerance (in unit, or a fraction when relative)
+# with a note on where it comes from.
+VERDICT_FIELDS = ("criterion", "tolerance", "relative", "note")
 OPEN_REQUIRED = ("id", "topic", "paper_says", "issue", "spec_choice",
                  "spec_section", "related_entries")
 ID_RE = re.compile(r"^[a-z][a-z0-9]*(_[a-z0-9]+)*$")
@@ -144,6 +148,18 @@ def validate(path=None, open_path=None):
             errors.append("%s: bound entry needs min and/or max" % where)
         if kind == "approximate" and not any(k in e for k in ("tolerance", "min", "max")):
             errors.append("%s: approximate entry needs tolerance or min/max" % where)
+        v = e.get("verdict")
+        if v is not None:
+            if not isinstance(v, dict) or not isinstance(v.get("criterion"), str) or not v["criterion"].strip():
+                errors.append("%s: verdict needs a criterion (text)" % where)
+            else:
+                for k in v:
+                    if k not in VERDICT_FIELDS:
+                        errors.append("%s: verdict: unknown field %r" % (where, k))
+                if "tolerance" in v and not (_is_number(v["tolerance"]) and v["tolerance"] >= 0):
+                    errors.append("%s: verdict tolerance must be a number >= 0" % where)
+                if "relative" in v and not isinstance(v["relative"], bool):
+                    errors.append("%s: verdict relative must be true or false" % where)
         if "tolerance" in e and _is_number(e["tolerance"]) and e["tolerance"] < 0:
             errors.append("%s: negative tolerance" % where)
         if _is_number(e.get("min")) and _is_number(e.get("max")) and e["min"] > e["max"]:

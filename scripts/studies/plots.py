@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import measures  # noqa: E402
 from results_io import Study, _num, mean_std, write_csv  # noqa: E402
 
 nan = math.nan
@@ -72,39 +73,58 @@ def k0_slope(rows, mat="coh") -> float:
     return float((p * q).sum() / (p * p).sum()) if p.size and (p * p).sum() > 0 else nan
 
 
+SHEAR_CURVE_COLUMNS = ["gamma", "eps_q", "eps_p", "p_star", "q_star", "void_ratio", "y_wall", "band_void_ratio",
+                       "band_kappa", "kappa", "band_thickness_d", "inertia_number"]
+
+
 def _shear_curves(st: Study, names):
     rows = []
     for n in names:
         s = st.series(n, "shear")
         if not s:
             continue
+        cols = [s.get(c, np.full(len(s["gamma"]), nan)) for c in SHEAR_CURVE_COLUMNS]  # a column not written: nan
         for i in range(len(s["gamma"])):
-            rows.append([n, _sig(st, n), s["gamma"][i], s["eps_q"][i], s["eps_p"][i], s["p_star"][i],
-                         s["q_star"][i], s["void_ratio"][i], s["y_wall"][i], s["band_void_ratio"][i],
-                         s["band_kappa"][i], s["kappa"][i], s["band_thickness_d"][i], s["inertia_number"][i]])
-    return ["run", "sigma_star", "gamma", "eps_q", "eps_p", "p_star", "q_star", "void_ratio", "y_wall",
-            "band_void_ratio", "band_kappa", "kappa", "band_thickness_d", "inertia_number"], rows
+            rows.append([n, _sig(st, n), *[c[i] for c in cols]])
+    return ["run", "sigma_star", *SHEAR_CURVE_COLUMNS], rows
 
 
 def data_fig11(st: Study):
     return _shear_curves(st, [n for n in st.names("yield") if st.done(n)])
 
 
+YIELD_KEYS = ("p_star", "q_star", "eps_q", "d_eps_p", "d_eps_q", "dilatancy_angle")
+
+
+def yield_of(st: Study, name: str) -> tuple[list[float], str]:
+    """The yield point of a test (YIELD_KEYS) and where it comes from: the first rigid peak of its shear rows
+    (measures.yield_point, cemcd's rule) where the rows are here (series.csv, or those Fig. 11 kept:
+    "rows"); else its summary's: "summary" (first peak) or, for a summary made before cemcd took the first
+    peak (no max_q_star), "summary, largest q*". A sample torn in its confinement has none ("torn")."""
+    if st.torn(name, "confine"):
+        return [nan] * len(YIELD_KEYS), "torn"
+    s = st.series(name, "shear")
+    if s and len(s.get("eps_q", [])) >= 2:
+        y = measures.yield_point(s["eps_q"], s["eps_p"], s["p_star"], s["q_star"])
+        return [y[k] for k in YIELD_KEYS], "rows"
+    values = [st.value(name, "shear", "peak_" + k if k in ("p_star", "q_star", "eps_q") else k) for k in YIELD_KEYS]
+    first = (st.stage(name, "shear") or {}).get("max_q_star") is not None
+    return values, "summary" if first else "summary, largest q*"
+
+
 def yield_points(st: Study, names):
-    """Per test: sigma*, p*, q* at the end of confinement, the peak (yield) point and the plastic increment."""
+    """Per test: sigma*, p*, q* at the end of confinement, the yield point (the first rigid peak: yield_of),
+    the plastic increment there, where the yield point comes from."""
     rows = []
     for n in names:
         if not st.done(n):
             continue
-        # A sample torn in its confinement has nothing left to yield: no yield point.
-        peak = [nan] * 6 if st.torn(n, "confine") else [
-            st.value(n, "shear", k) for k in ("peak_p_star", "peak_q_star", "peak_eps_q", "d_eps_p", "d_eps_q",
-                                              "dilatancy_angle")]
+        peak, source = yield_of(st, n)
         rows.append([n, _sig(st, n), float(st.meta(n).get("densify_sigma", nan)),
                      st.value(n, "confine", "p_star"), st.value(n, "confine", "q_star"), *peak,
-                     st.value(n, "confine", "void_ratio")])
+                     st.value(n, "confine", "void_ratio"), source])
     return ["run", "sigma_star", "densify_sigma", "p_star_confined", "q_star_confined", "peak_p_star", "peak_q_star",
-            "peak_eps_q", "d_eps_p", "d_eps_q", "dilatancy_angle_deg", "void_ratio_confined"], rows
+            "peak_eps_q", "d_eps_p", "d_eps_q", "dilatancy_angle_deg", "void_ratio_confined", "yield_source"], rows
 
 
 def data_fig12(st: Study):
@@ -127,8 +147,11 @@ def data_fig15(st: Study):
             continue
         for i in range(len(pr["layer"])):
             rows.append([n, _sig(st, n), pr["gamma_end"], pr["y_over_ywall"][i], pr["x_over_xwall"][i],
-                         pr["void_ratio"][i], pr["kappa"][i]])
-    return ["run", "sigma_star", "gamma", "y_over_ywall", "x_over_xwall", "void_ratio", "kappa"], rows
+                         pr["void_ratio"][i], pr["kappa"][i],
+                         *[pr[f"broken_{c}"][i] if f"broken_{c}" in pr else nan for c in CAUSES]])
+    # The ruptures per layer ride along, so that a checkout without profile.csv keeps them (results_io.py).
+    return ["run", "sigma_star", "gamma", "y_over_ywall", "x_over_xwall", "void_ratio", "kappa",
+            *[f"broken_{c}" for c in CAUSES]], rows
 
 
 def band_10_90(y, u) -> float:
@@ -187,9 +210,14 @@ def data_fig16(st: Study):
                          st.value(n, "shear", "steady_q_star"), st.value(n, "shear", "peak_q_star"),
                          st.value(n, "shear", "void_ratio"), st.value(n, "confine", "void_ratio"),
                          *incremental_band(st, n)[:2]])
+        # I from the band's shear rate: v_wall over the band where the sample shears now (the increments); the
+        # summary's I is v_wall over the final band, so it scales by H_final / H_increments.
+        r = rows[-1]
+        rows[-1].append(r[4] * r[3] / r[12] if r[12] > 0 else nan)
     return ["run", "material", "sigma_star", "band_thickness_d", "inertia_number", "band_void_ratio",
             "steady_ratio", "steady_p_star", "steady_q_star", "peak_q_star", "void_ratio_end",
-            "void_ratio_confined", "band_thickness_incremental_d", "band_thickness_incremental_std_d"], rows
+            "void_ratio_confined", "band_thickness_incremental_d", "band_thickness_incremental_std_d",
+            "inertia_number_band"], rows
 
 
 def steady_rupture_pairs(st: Study) -> list[tuple[str, str]]:
@@ -218,6 +246,71 @@ def data_fig19(st: Study):
         src = [n for n in st.names("samples", material="cem", kind="densify") if abs(_sig(st, n) - d) < 1e-12]
         e[r[0]] = st.value(src[0], "densify", "void_ratio") if src and st.done(src[0]) else nan
     return header + ["void_ratio_sample"], [r + [e[r[0]]] for r in rows]
+
+
+# ------------------------------------------------------------------ bond ruptures by cause, fabric
+CAUSES = ("tension", "sliding", "rolling", "mixed", "stuck")
+
+
+def breaks_of(st: Study, name: str, kind: str, key: str = "bond_breaks") -> list[float] | None:
+    """Ruptures by cause (CAUSES) of a run's stage `kind` (summary.json `key`); None where the summary does
+    not record them (made before cemcd counted them)."""
+    entry = (st.stage(name, kind) or {}).get(key)
+    if not entry:
+        return None
+    return [float(entry[c]["value"]) for c in CAUSES]
+
+
+def breakage_runs(st: Study) -> list[str]:
+    """The done steady shears (and their rupture-measure variants) whose summaries count ruptures by cause."""
+    return [n for n in st.names("steady") + st.names("steady_rupture")
+            if st.done(n) and breaks_of(st, n, "shear") is not None]
+
+
+def data_breakage(st: Study):
+    """Rows (run, sigma*, where, y_over_ywall, the five causes): per stage of each steady shear ("stage:KIND"),
+    inside the final band and outside it ("band", "outside"), and per layer of its last profile ("layer")."""
+    rows = []
+    for n in breakage_runs(st):
+        s = _sig(st, n)
+        for stage in st.summary(n).get("stages", []):
+            b = breaks_of(st, n, stage["kind"])
+            if b is not None:
+                rows.append([n, s, f"stage:{stage['kind']}", nan, *b])
+        for where, key in (("band", "bond_breaks_in_band"), ("outside", "bond_breaks_outside_band")):
+            b = breaks_of(st, n, "shear", key)
+            if b is not None:
+                rows.append([n, s, where, nan, *b])
+        prof = st.last_profile(n)
+        if prof and all(f"broken_{c}" in prof and np.isfinite(prof[f"broken_{c}"]).any() for c in CAUSES):
+            for i in range(len(prof["y_over_ywall"])):
+                rows.append([n, s, "layer", prof["y_over_ywall"][i], *[prof[f"broken_{c}"][i] for c in CAUSES]])
+    return ["run", "sigma_star", "where", "y_over_ywall", *CAUSES], rows
+
+
+def fabric_of(st: Study, name: str, kind: str, key: str = "fabric") -> dict | None:
+    """A fabric entry of a run's stage (summary.json; None where not recorded)."""
+    return (st.stage(name, kind) or {}).get(key)
+
+
+def data_fabric(st: Study):
+    """Rows (run, sigma*, when, set, sector_lo_deg, count, anisotropy, direction_deg): the densified samples
+    (Fig. 8's insets: "densified") and each steady shear at its start and end, bonded and unbonded."""
+    rows = []
+    picks = [(n, "densify", "fabric", "densified") for n in st.names("samples", material="cem", kind="densify")]
+    for n in st.names("steady"):
+        picks += [(n, "shear", "fabric_start", "shear start"), (n, "shear", "fabric", "shear end")]
+    for n, kind, key, when in picks:
+        f = fabric_of(st, n, kind, key) if st.done(n) else None
+        if not f:
+            continue
+        width = float(f["sector_width"]["value"])
+        for part in ("bonded", "unbonded"):
+            e = f[part]
+            for k, c in enumerate(e["counts"]["value"]):
+                rows.append([n, _sig(st, n), when, part, k * width, c, e["anisotropy"]["value"],
+                             e["direction"]["value"]])
+    return ["run", "sigma_star", "when", "set", "sector_lo_deg", "count", "anisotropy", "direction_deg"], rows
 
 
 CONV_METRICS = ["peak_q_star", "steady_ratio", "void_ratio", "band_thickness_d"]
@@ -355,34 +448,62 @@ def fig11(st, figdir):
     _save(fig, figdir / "fig11_yield_tests.png")
 
 
+# Fig. 12's plastic strain vectors: arrows of this fraction of the larger axis span, so that they show
+# whatever the range of the stress paths (at the paper's scale a fixed 0.15 q* left them a few pixels long).
+ARROW_FRACTION = 0.12
+
+
+def draw_yield_surface(st, ax) -> list:
+    """Fig. 12 on `ax`: the stress paths of the yield tests over Fig. 11's range of eps_q, the K0 trajectory,
+    the yield points (first peaks) with the quadratic fit of the yield surface, the cohesionless Coulomb
+    line, and each plastic strain vector (d eps_p, d eps_q) as an arrow of ARROW_FRACTION of the view.
+    Returns the arrows (matplotlib annotations)."""
+    h, rows = data_fig12(st)
+    rows = [r for r in rows if r[h.index("peak_q_star")] == r[h.index("peak_q_star")]]
+    for n in [r[0] for r in rows]:
+        s = st.series(n, "shear")
+        if s and len(s.get("eps_q", [])):
+            keep = s["eps_q"] <= FIG11_EPS_Q_MAX
+            ax.plot(s["p_star"][keep], s["q_star"][keep], color="0.7", lw=0.7)
+    _, k0rows = data_fig10(st)
+    cem = sorted([r for r in k0rows if r[0] == "cem" and r[1] >= 0], key=lambda r: r[1])
+    if cem:
+        ax.plot([r[2] for r in cem], [r[3] for r in cem], "k:", lw=1, label="K0 trajectory (compression)")
+    arrows = []
+    if not rows:
+        return arrows
+    p, q = np.array(_col(rows, h, "peak_p_star")), np.array(_col(rows, h, "peak_q_star"))
+    o = np.argsort(p)
+    ax.plot(p[o], q[o], "ro", label="yield points (first peak of q*)")
+    c = measures.quadratic_fit(p, q)
+    if c is not None:
+        pp = np.linspace(p.min(), p.max(), 50)
+        ax.plot(pp, np.polyval(c, pp), "r-", lw=1, label="yield surface (quadratic fit)")
+    _coulomb_line(ax, st, list(p), 0.2, "g--")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.autoscale_view()
+    x0, x1 = ax.get_xlim()
+    y0, y1 = ax.get_ylim()
+    length = ARROW_FRACTION * max(x1 - x0, y1 - y0)
+    dp, dq = np.array(_col(rows, h, "d_eps_p")), np.array(_col(rows, h, "d_eps_q"))
+    norm = np.hypot(dp, dq)
+    for pi, qi, a, b, m in zip(p, q, dp, dq, norm):
+        if m > 0:
+            arrows.append(ax.annotate("", xy=(pi + length * a / m, qi + length * b / m), xytext=(pi, qi),
+                                      arrowprops={"arrowstyle": "->", "color": "b", "lw": 1.5}))
+    ax.plot([], [], "b-", label="plastic strain vector (d eps_p, d eps_q); left: dilation")
+    return arrows
+
+
 def fig12(st, figdir):
     h, rows = data_fig12(st)
     write_csv(figdir / "fig12_yield_surface.csv", h, rows)
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
-    for n in [r[0] for r in rows]:
-        s = st.series(n, "shear")
-        if s:
-            ax.plot(s["p_star"], s["q_star"], color="0.7", lw=0.7)
-    _, k0rows = data_fig10(st)
-    cem = sorted([r for r in k0rows if r[0] == "cem"], key=lambda r: r[1])
-    if cem:
-        ax.plot([r[2] for r in cem], [r[3] for r in cem], "k:", lw=1, label="K0 trajectory")
-    if rows:
-        p, q = np.array(_col(rows, h, "peak_p_star")), np.array(_col(rows, h, "peak_q_star"))
-        o = np.argsort(p)
-        ax.plot(p[o], q[o], "ro-", label="yield points (peak q*)")
-        dp, dq = np.array(_col(rows, h, "d_eps_p")), np.array(_col(rows, h, "d_eps_q"))
-        L = np.hypot(dp, dq)
-        scale = 0.15 * max(q.max() if q.size else 0.1, 0.05)
-        ok = L > 0
-        ax.quiver(p[ok], q[ok], (dp / L)[ok] * scale, (dq / L)[ok] * scale, angles="xy", scale_units="xy", scale=1,
-                  color="b", width=0.004, label="plastic strain increment (d eps_p, d eps_q)")
-    _coulomb_line(ax, st, [r[5] for r in rows], 0.2, "g--")
+    draw_yield_surface(st, ax)
     ax.set_xlabel("p*")
     ax.set_ylabel("q*")
-    ax.set_aspect("equal", adjustable="datalim")
     ax.set_title("Fig. 12: stress paths, yield points, plastic strain vectors")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6)
     _save(fig, figdir / "fig12_yield_surface.png")
 
 
@@ -451,8 +572,9 @@ def fig16(st, figdir, ref=None):
     axs[0].set_ylabel("H / <d>")
     axs[0].set_title("Fig. 16: shear-band thickness")
     axs[0].legend(fontsize=7)
-    axs[1].plot([r[2] for r in cem], [r[4] for r in cem], "o-", label="here")
-    axs[1].plot([0.02, 0.4], [6e-4, 1.6e-4], "r^", label="paper")
+    axs[1].plot([r[2] for r in cem], [r[14] for r in cem], "o-", label="here: from the band's shear rate")
+    axs[1].plot([0.02, 0.4], [6e-4, 1.6e-4], "r^", label="paper (= 0.01 <d> / H by its v_wall rule)")
+    axs[1].axhline(1e-3, color="grey", ls=":", lw=0.8, label="quasi-static bound 1e-3 (SPEC)")
     axs[1].set_xlabel("sigma*")
     axs[1].set_ylabel("inertia number I")
     axs[1].set_yscale("log")
@@ -502,6 +624,84 @@ def steady_rupture(st, figdir):
             ax.plot(g, _col(r, h, col), ls, lw=0.8, label=lab)
     _gamma_panels(fig, axs, ("q*", "void ratio", "kappa in the band"),
                   "Steady shear with the two rupture measures (contact.rupture)", figdir / "steady_rupture_measures.png")
+
+
+def breakage(st, figdir):
+    """Bond ruptures by cause of the steady shears: per stage and inside / outside the final band (bars), and
+    per layer of the last profile against y / y_wall (lines)."""
+    h, rows = data_breakage(st)
+    if not rows:
+        print("plots: breakage_by_cause: no steady shear records its ruptures by cause", file=sys.stderr)
+        return
+    write_csv(figdir / "breakage_by_cause.csv", h, rows)
+    runs = list(dict.fromkeys(r[0] for r in rows))
+    colors = dict(zip(CAUSES, ("C3", "C0", "C2", "C4", "0.5")))
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.2))
+    labels, bottom = [], None
+    bars = [r for r in rows if r[2] in ("stage:confine", "band", "outside")]
+    x = np.arange(len(bars))
+    bottom = np.zeros(len(bars))
+    for i, c in enumerate(CAUSES):
+        v = np.array([r[4 + i] for r in bars], float)
+        axs[0].bar(x, v, bottom=bottom, color=colors[c], label=c)
+        bottom += v
+    axs[0].set_xticks(x)
+    axs[0].set_xticklabels([f"{r[0].removeprefix('steady_')}\n{r[2].removeprefix('stage:')}" for r in bars],
+                           fontsize=5, rotation=90)
+    axs[0].set_ylabel("bonds broken")
+    axs[0].set_title("by stage (confine) and in the shear: inside / outside the final band", fontsize=8)
+    axs[0].legend(fontsize=7)
+    styles = dict(zip(runs, ("-", "--", ":", "-.") * 4))
+    for n in runs:
+        lay = [r for r in rows if r[0] == n and r[2] == "layer"]
+        if not lay:
+            continue
+        y = np.array([r[3] for r in lay])
+        for i, c in enumerate(CAUSES):
+            v = np.array([r[4 + i] for r in lay], float)
+            if v.sum() > 0:
+                axs[1].plot(v, y, styles[n], color=colors[c], lw=0.9, label=f"{n}: {c}")
+    axs[1].set_xlabel("bonds broken in the shear, per layer")
+    axs[1].set_ylabel("y / y_wall (where the contact was at the rupture)")
+    axs[1].legend(fontsize=5)
+    fig.suptitle("Bond ruptures by cause (what the bond did in the step it left Omega)")
+    _save(fig, figdir / "breakage_by_cause.png")
+
+
+def fabric(st, figdir):
+    """Polar distributions of the contact orientations (Fig. 8's insets): each densified sample, and each
+    steady shear at its start and end, bonded and unbonded apart (each sector drawn on both halves of the
+    circle: n and -n are one orientation)."""
+    h, rows = data_fabric(st)
+    if not rows:
+        print("plots: fabric: no run records its contact fabric", file=sys.stderr)
+        return
+    write_csv(figdir / "fabric.csv", h, rows)
+    panels = list(dict.fromkeys((r[0], r[2]) for r in rows))
+    ncol = min(4, len(panels))
+    nrow = int(math.ceil(len(panels) / ncol))
+    fig, axs = plt.subplots(nrow, ncol, figsize=(3 * ncol, 3.1 * nrow), subplot_kw={"projection": "polar"},
+                            squeeze=False)
+    for ax in axs.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (n, when) in zip(axs.flat, panels):
+        sel = [r for r in rows if r[0] == n and r[2] == when]
+        for part, color in (("bonded", "C3"), ("unbonded", "C0")):
+            pr = [r for r in sel if r[3] == part]
+            if not pr or sum(r[5] for r in pr) == 0:
+                continue
+            width = math.radians(pr[1][4] - pr[0][4]) if len(pr) > 1 else math.pi
+            total = sum(r[5] for r in pr)
+            theta = np.radians([r[4] for r in pr]) + width / 2
+            share = np.array([r[5] for r in pr], float) / total
+            for shift in (0.0, math.pi):
+                ax.plot(np.append(theta + shift, theta[0] + shift), np.append(share, share[0]), color=color, lw=1,
+                        label=f"{part} (a = {pr[0][6]:.2f})" if shift == 0.0 else None)
+        ax.set_title(f"{n}\n{when}", fontsize=7)
+        ax.tick_params(labelsize=5)
+        ax.legend(fontsize=5, loc="lower left")
+    fig.suptitle("Contact orientations (share per sector), bonded and unbonded; a: second-order anisotropy")
+    _save(fig, figdir / "fabric.png")
 
 
 def fig19(st, figdir):
@@ -554,8 +754,8 @@ def convergence_yield(st, figdir):
     _convergence(st, figdir, "conv_yield", "convergence_yield", "yield tests' dt")
 
 
-FIGURES = [fig08, fig10, fig11, fig12, fig13_14, fig15, fig16, fig17_18, steady_rupture, fig19, convergence,
-           convergence_yield]
+FIGURES = [fig08, fig10, fig11, fig12, fig13_14, fig15, fig16, fig17_18, steady_rupture, breakage, fabric, fig19,
+           convergence, convergence_yield]
 
 
 def make_all(out) -> Path:

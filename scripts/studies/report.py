@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """OUT/report.md: each figure of a study beside what the paper states
 (reference/paper_values.json), with plain verdicts and numbers, the
-convergence table and the wall time of every run. `report.py OUT` or
+convergence table and the wall time of every run. Every verdict states its
+criterion and tolerance, read from that file (verdicts.py); the
+measurements it judges are measures.py's. `report.py OUT` or
 report.write_report(OUT) (after plots.make_all(OUT))."""
 from __future__ import annotations
 
@@ -14,65 +16,26 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(ROOT / "reference"))
 
+import measures  # noqa: E402
 import plots  # noqa: E402
-from load_reference import load  # noqa: E402
+import report_micro  # noqa: E402
 from results_io import Study, mean_std  # noqa: E402
+from verdicts import Ref, f, holds_at_each, holds_for_all, judge, non_increasing  # noqa: E402
 
 nan = math.nan
-
-
-def f(x, p=3) -> str:
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "n/a"
-    return f"{x:.{p}g}"
-
-
-class Ref:
-    def __init__(self):
-        self.d = load()
-
-    def value(self, id):
-        return self.d[id]["value"]
-
-    def quote(self, id) -> str:
-        e = self.d[id]
-        v = e["value"]
-        vs = "" if v is None else f" = {v}"
-        return f"{e['quantity']}{vs} ({e['source']})"
 
 
 def _fig(lines, name, title):
     lines += ["", f"## {title}", "", f"![{name}](figures/{name}.png)  (data: `figures/{name}.csv`)", ""]
 
 
-def _verdict(lines, ok, text):
-    tag = {True: "**agrees**", False: "**does not agree**", None: "**not decidable here**"}[ok]
-    lines.append(f"- {tag}: {text}")
-
-
-def _holds_for_all(values, test):
-    """Whether `test` holds for every value, as a verdict: None (not decidable) when there is none or one
-    is nan (a run without the series it needs)."""
-    if not values or any(math.isnan(v) for v in values):
-        return None
-    return all(test(v) for v in values)
-
-
-def _holds_at_each(values, test):
-    """`_holds_for_all` over {sigma*: value}, and the text that names where it fails ("; not at 0.08, 0.15"):
-    the paper's claims cover several sigma* at once, and a failing verdict should say which."""
-    ok = _holds_for_all(list(values.values()), test)
-    fails = [s for s, v in values.items() if not test(v)]
-    return ok, (f"; not at {', '.join(f'{s:g}' for s in fails)}" if ok is False else "")
-
-
 def section_fig08(st, R, L):
     _fig(L, "fig08_void_ratio", "Fig. 8: void ratio after densification")
     h, rows = plots.data_fig08(st)
+    lo, hi = R.value("compactness_void_ratio_range")
     L.append(f"- paper: {R.quote('densification_e_vs_sigma_star')}; {R.quote('densification_cohesionless_reference_e')}"
-             f"; range of the Fig. 19 samples {R.value('compactness_void_ratio_range')}.")
+             f"; the samples of Fig. 19 span e = {lo}-{hi}.")
     cem = sorted([r for r in rows if r[0] == "cem"], key=lambda r: r[1])
     coh = sorted([r for r in rows if r[0] == "coh"], key=lambda r: r[1])
     L.append("- here: cemented " + ", ".join(f"e = {f(r[2])} at sigma* = {r[1]:g}" for r in cem) +
@@ -81,26 +44,38 @@ def section_fig08(st, R, L):
     if tout:
         L.append(f"- densifications stopped by max_time before the equilibrium criterion: {', '.join(tout)} "
                  "(their e is an upper bound).")
+    agg = [n for n in st.names("samples", kind="aggregate") if st.done(n)]
+    if agg:
+        met = {n: bool((st.stage(n, "aggregate") or {}).get("criterion_met")) for n in agg}
+        judge(L, R, "construction_aggregation_stops", all(met.values()),
+              "the aggregation ends at rest: " + ", ".join(
+                  f"{n}: kinetic energy {f(st.value(n, 'aggregate', 'kinetic_energy_ratio'))} of its start "
+                  f"(ke_ratio {f(st.value(n, 'aggregate', 'ke_ratio'))}) after {f(st.value(n, 'aggregate', 'time'))} s, "
+                  f"{'its criterion' if met[n] else 'stopped by max_time'}" for n in agg) + ".")
     if len(cem) >= 2:
         e = [r[2] for r in cem]
-        _verdict(L, all(b <= a + 1e-3 for a, b in zip(e, e[1:])),
-                 f"e of the cemented sample decreases with sigma* (from {f(e[0])} to {f(e[-1])}).")
+        judge(L, R, "densification_e_vs_sigma_star", non_increasing(e, R.tol("densification_e_vs_sigma_star")),
+              f"e of the cemented sample decreases with sigma* (from {f(e[0])} to {f(e[-1])}).")
     if cem and coh:
         cm = {r[1]: r[2] for r in coh}
         pairs = [(r[2], cm[r[1]]) for r in cem if r[1] in cm]
-        _verdict(L, all(a > b for a, b in pairs),
-                 "the cohesionless material is denser than the cemented one at the same sigma* (paper: the dashed "
-                 "line lies below): " + ", ".join(f"{f(a)} vs {f(b)}" for a, b in pairs) + ".")
+        judge(L, R, "densification_cohesionless_reference_e", holds_for_all([a - b for a, b in pairs], lambda x: x > 0),
+              "the cohesionless material is denser than the cemented one at the same sigma* (paper: the dashed "
+              "line lies below): " + ", ".join(f"{f(a)} vs {f(b)}" for a, b in pairs) + ".")
     if cem:
-        lo, hi = R.value("compactness_void_ratio_range")
-        inside = [r for r in cem if lo - 0.05 <= r[2] <= hi + 0.05]
-        _verdict(L, len(inside) == len(cem),
-                 f"the cemented void ratios lie in the paper's range [{lo}, {hi}] (+-0.05): {len(inside)} of {len(cem)}.")
+        e = [r[2] for r in cem]
+        tol = R.tol("compactness_void_ratio_range")
+        share = measures.covered_share(e, lo, hi)
+        judge(L, R, "compactness_void_ratio_range", min(e) <= lo + tol and max(e) >= hi - tol,
+              f"the densified void ratios span the paper's range {lo}-{hi}: here {f(min(e))}-{f(max(e))}, "
+              f"{f(100 * share, 2)} % of it.")
+    report_micro.fabric_verdict(st, R, L)
 
 
 def section_fig10(st, R, L):
     _fig(L, "fig10_k0", "Fig. 10: K0 trajectory")
     h, rows = plots.data_fig10(st)
+    p_tr = R.value("k0_transition_p_star")
     L.append(f"- paper: {R.quote('k0_transition_p_star')}: the cemented K0 trajectory is curved below it and "
              f"close to the cohesionless K0 line above it; sigma* over {R.value('k0_sigma_star_range')} "
              f"({R.value('k0_n_sigma_star')} values); negative sigma* reaches equilibrium.")
@@ -119,24 +94,21 @@ def section_fig10(st, R, L):
     neg = [r for r in cem if r[1] < 0]
     if neg:
         ok = [r for r in neg if not r[6] and not r[7]]
-        _verdict(L, len(ok) == len(neg), f"confinement at negative sigma* reached equilibrium in {len(ok)} of "
-                                         f"{len(neg)} tests (the others stopped by max_time or lost the wall).")
-    hi = [r for r in cem if r[2] > 0.2]
-    if hi and not math.isnan(kc):
-        ratios = [r[3] / r[2] for r in hi]
-        _verdict(L, all(abs(x - kc) < 0.5 * kc for x in ratios),
-                 f"above p* = 0.2 the cemented q*/p* ({', '.join(f(x) for x in ratios)}) is close to the "
-                 f"cohesionless K0 slope {f(kc)} (within 50 %).")
-    lo = [r for r in cem if r[2] <= 0.2]
-    if len(lo) >= 3:
-        p, q = np.array([r[2] for r in lo]), np.array([r[3] for r in lo])
-        c = np.polyfit(p, q, 2)
-        lin = np.polyfit(p, q, 1)
-        res2 = float(np.sum((np.polyval(c, p) - q) ** 2))
-        res1 = float(np.sum((np.polyval(lin, p) - q) ** 2))
-        _verdict(L, res2 < 0.5 * res1 if res1 > 0 else None,
-                 f"below p* = 0.2 the trajectory is curved: a parabola fits with {f(res2)} squared residual against "
-                 f"{f(res1)} for a line ({len(lo)} points).")
+        judge(L, R, "k0_tension_sustained", len(ok) == len(neg),
+              f"confinement at negative sigma* reached equilibrium in {len(ok)} of {len(neg)} tests (the others "
+              "stopped by max_time or lost the wall).")
+    above = [r for r in cem if r[2] > p_tr]
+    if above and kc == kc:
+        ratios = {r[1]: r[3] / r[2] for r in above}
+        ok, where = holds_at_each(ratios, lambda x: R.within("k0_close_to_cohesionless_above", x, kc))
+        judge(L, R, "k0_close_to_cohesionless_above", ok,
+              f"above p* = {p_tr} the cemented q*/p* ({', '.join(f(x) for x in ratios.values())}) is close to the "
+              f"cohesionless K0 slope {f(kc)}{where}.")
+    branch = [r for r in cem if r[1] >= 0 and r[2] <= p_tr and not r[7]]
+    ratio = measures.curvature_ratio([r[2] for r in branch], [r[3] for r in branch])
+    judge(L, R, "k0_curved_below_transition", ratio < R.tol("k0_curved_below_transition") if ratio == ratio else None,
+          f"below p* = {p_tr} the compression branch (sigma* >= 0) is curved: a parabola leaves {f(ratio)} of a "
+          f"straight line's squared residual ({len(branch)} points).")
 
 
 # q* just after the yield peak, robust to dt where the peak is not (results/yield-peak/README.md).
@@ -163,95 +135,110 @@ def section_fig11_12(st, R, L):
     if not rows:
         L.append("- here: no yield test finished.")
         return
+    L.append("- the yield point is the first (rigid) peak of q* against eps_q: the first row whose q* is at least "
+             f"every earlier row's and is not exceeded within the next {measures.YIELD_WINDOW_EPS_Q:g} of eps_q "
+             "(cemcd's summary; recomputed here from the rows, so that summaries made before the rule are judged "
+             "alike); the plastic increment (d eps_p, d eps_q) over that window after it.")
     L.append("")
     L.append("| sigma* | p* confined | q* confined | p* at yield | q* at yield | eps_q at yield | d eps_p | d eps_q | psi (deg) "
-             f"| q* at eps_q = {YIELD_ROBUST_EPS_Q:g} |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|")
+             f"| q* at eps_q = {YIELD_ROBUST_EPS_Q:g} | yield from |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in sorted(rows, key=lambda r: r[1]):
         L.append(f"| {r[1]:g} | {f(r[3])} | {f(r[4])} | {f(r[5])} | {f(r[6])} | {f(r[7])} | {f(r[8])} | {f(r[9])} | "
-                 f"{f(r[10])} | {f(nan if math.isnan(r[6]) else q_at_eps_q(st, r[0], YIELD_ROBUST_EPS_Q))} |")
-    L.append(f"- the yield point is the largest q*; on some samples it is a spike of the first shear steps whose height "
-             f"depends on dt (up to ~10 % below the value at 1/8 of the studies' dt), while q* from eps_q = "
-             f"{YIELD_ROBUST_EPS_Q:g} on moves by 0.2-4 % (results/yield-peak/): the last column.")
-    # p* nearly constant during shear
-    spreads = []
-    for r in rows:
-        s = st.series(r[0], "shear")
-        if s and len(s["p_star"]):
-            p = s["p_star"]
-            spreads.append((r[1], float(np.nanmax(p) - np.nanmin(p)), float(np.nanmean(np.abs(p)))))
-    if spreads:
-        L.append("- p* range during the shear (max - min): " + ", ".join(f"sigma* {a:g}: {f(b)}" for a, b, _ in spreads)
-                 + ".")
+                 f"{f(r[10])} | {f(nan if math.isnan(r[6]) else q_at_eps_q(st, r[0], YIELD_ROBUST_EPS_Q))} | {r[12]} |")
+    L.append(f"- on some samples the first steps' spike of q* depends on dt (up to ~10 % below the value at 1/8 of "
+             f"the studies' dt), while q* from eps_q = {YIELD_ROBUST_EPS_Q:g} on moves by 0.2-4 % "
+             "(results/yield-peak/): the column before last.")
+    largest = [(r, st.value(r[0], "shear", "max_q_star"), st.value(r[0], "shear", "max_eps_q")) for r in rows]
+    later = [(r, q, e) for r, q, e in largest if q == q and q > r[6] * (1 + 1e-9)]
+    if later:
+        L.append("- a larger q* comes later (not the yield point) at " +
+                 ", ".join(f"sigma* {r[1]:g}: {f(q)} at eps_q {f(e)}" for r, q, e in later) + ".")
     no_yield = [r[1] for r in rows if not math.isfinite(r[6])]  # torn in the confinement
     rows = [r for r in rows if math.isfinite(r[6])]
     if no_yield:
         L.append("- no yield point (the sample tore apart in its confinement) at sigma* = " +
                  ", ".join(f"{x:g}" for x in no_yield) + "; the checks below leave it out.")
-    # The yield point is the peak of q*; where the largest q* is the test's last row, q* was still
-    # rising: no peak within the test, and the "yield" values above are a lower bound.
-    no_peak = []
+    # The rigid peak: small eps_q, and q* lower after it (not the test's last rows, still rising).
+    peak_tol = R.tol("yield_q_star_rigid_peak")
+    rigid = {}
     for r in rows:
         s = st.series(r[0], "shear")
-        if s and len(s["q_star"]) >= 3 and int(np.nanargmax(s["q_star"])) >= len(s["q_star"]) - 2:
-            no_peak.append(r[1])
-    _verdict(L, not no_peak,
-             "q* peaks within the test (paper: a peak at small strain, then softening)" +
-             (": not at sigma* = " + ", ".join(f"{x:g}" for x in sorted(no_peak)) +
-              ", where q* still rises at the end of the test; their 'yield' row is its last row, a lower bound."
-              if no_peak else f" at every sigma* ({len(rows)})."))
-    # The yield point is the largest q* of the test. Where it comes late, it is not the early "rigid" peak
-    # of the paper's Fig. 11 (at sigma* 0.2, a sample damaged in its confinement: a spike of the compaction).
-    late = []
+        if s and len(s.get("q_star", [])) >= 3:
+            y = measures.yield_point(s["eps_q"], s["eps_p"], s["p_star"], s["q_star"])
+            rigid[r[1]] = (y["eps_q"], y["softens"] and y["index"] < len(s["q_star"]) - 2)
+        else:
+            rigid[r[1]] = (r[7], nan)
+    ok, where = holds_at_each({s: (e if soft is True else (nan if soft != soft else math.inf))
+                               for s, (e, soft) in rigid.items()}, lambda e: e <= peak_tol)
+    judge(L, R, "yield_q_star_rigid_peak", ok,
+          "q* rises to its first peak with almost no strain and softens after it: eps_q at the peak " +
+          ", ".join(f"{f(e)} at sigma* {s:g}{'' if soft is True else (' (no softening within the test)' if soft is False else '')}"
+                    for s, (e, soft) in rigid.items()) + f"{where}.")
+    # p* nearly constant over Fig. 11's range.
+    spread = {}
     for r in rows:
         s = st.series(r[0], "shear")
-        if r[7] > plots.FIG11_EPS_Q_MAX and s and len(s["q_star"]):
-            early = s["eps_q"] <= plots.FIG11_EPS_Q_MAX
-            if early.any():
-                k = int(np.nanargmax(np.where(early, s["q_star"], -np.inf)))
-                late.append((r, s["q_star"][k], s["p_star"][k], s["eps_q"][k]))
-    if late:
-        L.append(f"- the largest q* comes late (eps_q > {plots.FIG11_EPS_Q_MAX:g}) at " +
-                 ", ".join(f"sigma* {r[1]:g} (eps_q {f(r[7])}, p* {f(r[5])}); its early maximum is q* {f(q)} at "
-                           f"p* {f(p)}, eps_q {f(e)}" for r, q, p, e in late) +
-                 ": the yield point above is the largest q* of the test, as cemcd's summary defines it.")
+        if s and len(s.get("p_star", [])):
+            scale = max(abs(r[3]), r[6])
+            spread[r[1]] = (measures.spread_below(s["eps_q"], plots.FIG11_EPS_Q_MAX, s["p_star"]), scale)
+    if spread:
+        rel = {s: a / b if b > 0 else nan for s, (a, b) in spread.items()}
+        ok, where = holds_at_each(rel, lambda x: x <= R.tol("yield_p_star_nearly_constant"))
+        judge(L, R, "yield_p_star_nearly_constant", ok,
+              f"p* nearly constant over eps_q <= {plots.FIG11_EPS_Q_MAX:g}: its range " +
+              ", ".join(f"{f(a)} ({f(a / b if b else nan, 2)} of {f(b)}) at sigma* {s:g}" for s, (a, b) in spread.items())
+              + f"{where}.")
+    else:
+        judge(L, R, "yield_p_star_nearly_constant", None, "p* during the yield tests: no rows here.")
     dil = {r[1]: r[8] for r in rows}   # d eps_p < 0: dilation (compression positive)
     low = [s for s in (-0.1, 0.0) if s in dil]
     high = [s for s in (0.1, 0.2) if s in dil]
-    for sig, word, test in ((low, "dilation", lambda x: x < 0), (high, "contraction", lambda x: x > 0)):
+    for sig, ref_id, word, test in ((low, "yield_dilation_low_sigma", "dilation", lambda x: x < 0),
+                                    (high, "yield_contraction_high_sigma", "contraction", lambda x: x > 0)):
         if sig:
-            ok, where = _holds_at_each({s: dil[s] for s in sig}, test)
-            _verdict(L, ok, f"{word} at yield at sigma* = "
-                     + ", ".join(f"{s:g} (d eps_p = {f(dil[s])})" for s in sig) + f"{where}.")
-    pts = sorted([(r[5], r[6]) for r in rows if not math.isnan(r[5])])
+            ok, where = holds_at_each({s: dil[s] for s in sig}, test)
+            judge(L, R, ref_id, ok, f"{word} at yield at sigma* = "
+                  + ", ".join(f"{s:g} (d eps_p = {f(dil[s])})" for s in sig) + f"{where}.")
+    pts = sorted([(r[5], r[6], r[8], r[9], r[10]) for r in rows if not math.isnan(r[5])])
+    if len(pts) >= 2:
+        p, q, dp, dq, psi = (np.array(x) for x in zip(*pts))
+        p0 = measures.sign_change(p, dp)
+        target = R.value("yield_dilatant_p_star_limit")
+        judge(L, R, "yield_dilatant_p_star_limit", R.within("yield_dilatant_p_star_limit", p0, target) if p0 == p0 else
+              (None if not len(dp) else False),
+              f"the plastic strain vectors turn from dilatant to contractant at p* = {f(p0)} (paper ~{target}).")
+        judge(L, R, "yield_dilatancy_depends_on_confinement", non_increasing(psi, 0.0),
+              "psi at yield decreases with p*: " + ", ".join(f"{f(a)} deg at p* {f(b)}" for a, b in zip(psi, p)) + ".")
     if len(pts) >= 3:
-        p, q = np.array(pts).T
-        c = np.polyfit(p, q, 2)
-        _verdict(L, c[0] < 0, f"yield surface concave down: quadratic fit q* = {f(c[0])} p*^2 + {f(c[1])} p* + "
-                              f"{f(c[2])} (negative curvature = concave down).")
-        if late:  # the same fit through the early maxima where the largest q* comes late (not a verdict)
-            early = {r[0]: (pe, qe) for r, qe, pe, _ in late}
-            pe, qe = np.array(sorted(early.get(r[0], (r[5], r[6])) for r in rows if not math.isnan(r[5]))).T
-            ce = np.polyfit(pe, qe, 2)
-            L.append(f"- the same fit through the early maximum at sigma* " +
-                     ", ".join(f"{r[1]:g}" for r, *_ in late) + f": q* = {f(ce[0])} p*^2 + {f(ce[1])} p* + {f(ce[2])} "
-                     f"({'concave down' if ce[0] < 0 else 'not concave down'}).")
+        c = measures.quadratic_fit(p, q)
+        judge(L, R, "yield_surface_concave_down", bool(c[0] < 0),
+              f"yield surface concave down: quadratic fit q* = {f(c[0])} p*^2 + {f(c[1])} p* + {f(c[2])}.")
+        dev = measures.normality_deviation(p, q, dp, dq)
+        worst = max([d for d in dev if d == d], default=nan)
+        target = R.value("yield_normality_deviation_max")
+        judge(L, R, "yield_normality_deviation_max",
+              R.within("yield_normality_deviation_max", worst, target) if worst == worst else None,
+              "deviation of the plastic strain vectors from the normal of the yield surface: " +
+              ", ".join(f"{f(d, 2)} deg at p* {f(a)}" for d, a in zip(dev, p)) +
+              f"; largest {f(worst, 2)} deg (paper: up to about {target}).")
     M = plots.coulomb_slope(st)
     L.append(f"- cohesionless steady-state Coulomb line drawn: q*/p* = {f(M)} (from the cohesionless steady run(s)).")
 
 
-# "Initially rises to a peak" (Sec. IV B 1): the largest q* over the first STEADY_EARLY_GAMMA of a steady
-# shear, the range of the yield tests, whose peaks come at eps_q ~1e-4 to 5e-3. The largest q* of the whole
-# shear (cemcd's peak_q_star) can be a fluctuation of the plateau, late in the shear.
+# "Initially rises to a peak" (Sec. IV B 1): the first peak of q* within the first STEADY_EARLY_GAMMA of a
+# steady shear, the range of the yield tests, whose peaks come at eps_q ~1e-4 to 5e-3.
 STEADY_EARLY_GAMMA = 0.05
-# The 10-90 % rule gives H = the sample height for a linear (homogeneous) profile; a band is localized when
-# it is thinner than this fraction of the sample (the paper's at sigma* = 0.02: ~10-20 <d> of 60 or more).
-LOCALIZED_FRACTION = 0.75
+
+
+# p* of a steady shear is judged by its means over windows of this much gamma (the profiles' interval):
+# the row-to-row fluctuations of a sheared sample are not a change of p*.
+STEADY_P_WINDOW = 0.1
 
 
 def early_peak(st, name: str) -> tuple[float, float, float]:
-    """(largest q* at gamma <= STEADY_EARLY_GAMMA, its gamma, the gamma between rows) of a steady shear's
-    series (nan without one)."""
+    """(the first peak of q* (measures.first_peak) among the rows at gamma <= STEADY_EARLY_GAMMA, its gamma,
+    the median gamma between rows) of a steady shear's series (nan without one)."""
     s = st.series(name, "shear")
     if not s or not len(s.get("gamma", [])):
         return nan, nan, nan
@@ -259,8 +246,14 @@ def early_peak(st, name: str) -> tuple[float, float, float]:
     k = np.nonzero((g <= STEADY_EARLY_GAMMA) & np.isfinite(q))[0]
     if not len(k):
         return nan, nan, nan
-    i = k[np.argmax(q[k])]
+    i = k[measures.first_peak(s["eps_q"][k], q[k])]
     return float(q[i]), float(g[i]), float(np.median(np.diff(g))) if len(g) > 1 else nan
+
+
+def resolves_start(st, name: str) -> bool:
+    """Whether a steady shear's rows resolve its rigid initial peak (measures.rows_resolve_start)."""
+    s = st.series(name, "shear")
+    return bool(s) and measures.rows_resolve_start(s["gamma"], s["eps_q"])
 
 
 def sample_height_d(st, name: str) -> float:
@@ -278,36 +271,70 @@ def section_fig13_18(st, R, L):
              f"sigma* in {R.value('steady_confinement_damage_threshold')} (no peak); contraction towards the steady "
              "state; larger steady volume at lower sigma*.")
     if not cem and plots.steady_rupture_pairs(st):
-        L.append("- no cemented steady shear with the studies' rupture measure has finished here; the one with the "
-                 "SPEC's measure is in the section \"Steady shear with the two rupture measures\" below.")
+        L.append("- no cemented steady shear of the studies' own rupture measure has finished here; the variant is "
+                 "in the section \"Steady shear with the two rupture measures\" below.")
     if cem:
         L.append("")
-        L.append("| sigma* | peak q* | steady q* | steady p* | steady q*/p* | e confined | e end | band H/<d> | band e | I |")
+        L.append("| sigma* | first peak q* | steady q* | steady p* | steady q*/p* | e confined | e end | band H/<d> | band e | I (band) |")
         L.append("|---|---|---|---|---|---|---|---|---|---|")
         for r in cem + coh:
-            L.append(f"| {r[2]:g}{' (cohesionless)' if r[1] == 'coh' else ''} | {f(r[9])} | {f(r[8])} | {f(r[7])} | "
-                     f"{f(r[6])} | {f(r[11])} | {f(r[10])} | {f(r[3])} | {f(r[5])} | {f(r[4])} |")
-        peaks = [(r[2], r[9] / r[8] if r[8] else nan) for r in cem]
-        L.append("- largest q* of the whole shear (the table's peak q*) / steady q*: " +
-                 ", ".join(f"sigma* {a:g}: {f(b)} (at gamma {f(st.value(r[0], 'shear', 'peak_gamma'))})"
-                           for (a, b), r in zip(peaks, cem)) + ".")
-        early = [(r[2], *early_peak(st, r[0]), r[8]) for r in cem]
-        L.append(f"- initial peak: the largest q* at gamma <= {STEADY_EARLY_GAMMA:g} / steady q*: " +
-                 ", ".join(f"sigma* {s:g}: {f(q / qs if qs else nan)} (q* {f(q)} at gamma {f(g)})"
-                           for s, q, g, _, qs in early) +
-                 (f"; the series has a row every gamma ~{f(early[0][3])}, so a peak narrower than that (the "
-                  "yield tests') is not seen here." if early and early[0][3] == early[0][3] else "."))
-        low = {s: q / qs if qs else nan for s, q, g, _, qs in early if s <= 0.15}
-        ok, where = _holds_at_each(low, lambda x: x > 1.1)
-        _verdict(L, ok, f"an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15{where}.")
-        high = {s: q / qs if qs else nan for s, q, g, _, qs in early if s > 0.15}
-        if high:
-            ok, where = _holds_at_each(high, lambda x: x <= 1.1)
-            _verdict(L, ok, f"no initial peak (ratio <= 1.1) at sigma* > 0.15{where} (damaged in confinement).")
+            L.append(f"| {r[2]:g}{' (cohesionless)' if r[1] == 'coh' else ''} | {f(early_peak(st, r[0])[0])} | {f(r[8])} | "
+                     f"{f(r[7])} | {f(r[6])} | {f(r[11])} | {f(r[10])} | {f(r[3])} | {f(r[5])} | {f(r[14])} |")
+        early = [(r[2], *early_peak(st, r[0]), r[8], resolves_start(st, r[0])) for r in cem]
+        L.append(f"- initial peak: the first peak of q* at gamma <= {STEADY_EARLY_GAMMA:g} / steady q*: " +
+                 ", ".join(f"sigma* {s:g}: {f(q / qs if qs else nan)} (q* {f(q)} at gamma {f(g)}"
+                           f"{'' if res else f', rows every ~{f(dg)} of gamma'})" for s, q, g, dg, qs, res in early) + ".")
+        up = 1 + R.tol("steady_peak_then_residual_undamaged")
+        flat = 1 + R.tol("steady_no_peak_damaged")
+        for ref_id, sel, test, word in (
+                ("steady_peak_then_residual_undamaged", lambda s: s <= 0.15, lambda x: x > up, "an initial peak above"),
+                ("steady_no_peak_damaged", lambda s: s > 0.15, lambda x: x <= flat, "no initial peak above")):
+            pick = [(s, q / qs if qs else nan, res) for s, q, g, dg, qs, res in early if sel(s)]
+            if not pick:
+                continue
+            unresolved = [s for s, _, res in pick if not res]
+            ok, where = holds_at_each({s: x for s, x, _ in pick}, test)
+            claim = (f"{word} the residual strength (ratio to the steady q* {'>' if 'undamaged' in ref_id else '<='} "
+                     f"1 + {f(R.tol(ref_id))}) at sigma* {', '.join(f'{s:g}' for s, _, _ in pick)}")
+            if unresolved:
+                judge(L, R, ref_id, None, claim + ": the rows of sigma* " + ", ".join(f"{s:g}" for s in unresolved) +
+                      " come every ~0.005 of gamma and miss a peak within ~1e-4 of eps_q (the yield tests' "
+                      "peaks); the paper's protocol writes a row every step to gamma 0.01.")
+            else:
+                judge(L, R, ref_id, ok, claim + f"{where}.")
         vol = [(r[2], r[10]) for r in cem]
-        _verdict(L, all(b[1] <= a[1] + 1e-3 for a, b in zip(vol, vol[1:])) if len(vol) >= 2 else None,
-                 "steady void ratio (volume) larger at lower sigma*: " + ", ".join(f"{f(b)} at {a:g}" for a, b in vol)
-                 + ".")
+        judge(L, R, "steady_volume_larger_low_sigma", non_increasing([b for _, b in vol], R.tol("steady_volume_larger_low_sigma")),
+              "steady void ratio (volume) larger at lower sigma*: " + ", ".join(f"{f(b)} at {a:g}" for a, b in vol) + ".")
+        h13, rows13 = plots.data_fig13(st)
+        by = {}
+        for row in rows13:
+            by.setdefault(row[0], []).append(row)
+        frac = 0.2
+        stab = {}
+        for r in cem:
+            rr = by.get(r[0], [])
+            g = np.array([x[h13.index("gamma")] for x in rr])
+            v = np.array([x[h13.index("V_over_V0")] for x in rr])
+            slope = measures.slope_over_tail(g, v, frac)
+            stab[r[2]] = (float(v[-1]) if len(v) else nan, slope)
+        tol = R.tol("steady_contraction_to_steady")
+        ok, where = holds_at_each({s: (slope if end < 1 else math.inf) if end == end else nan
+                                   for s, (end, slope) in stab.items()}, lambda x: abs(x) <= tol)
+        judge(L, R, "steady_contraction_to_steady", ok,
+              f"the volume contracts and stabilises: V/V0 at the end, and its slope over the last {frac:g} of the "
+              "shear: " + ", ".join(f"{f(e)}, {f(sl, 2)} per unit gamma at sigma* {s:g}" for s, (e, sl) in stab.items())
+              + f"{where}.")
+        pconst = {}
+        for r in cem:
+            rr = by.get(r[0], [])
+            means = measures.window_means([x[h13.index("gamma")] for x in rr], [x[h13.index("p_star")] for x in rr],
+                                          STEADY_P_WINDOW)
+            pconst[r[2]] = (max(abs(m - means[0]) for m in means) / abs(means[0]) if means and means[0] else nan)
+        ok, where = holds_at_each(pconst, lambda x: x <= R.tol("steady_p_star_nearly_constant"))
+        judge(L, R, "steady_p_star_nearly_constant", ok,
+              f"p* nearly constant: the largest departure of its mean over a window of {STEADY_P_WINDOW:g} of gamma "
+              "from the first window's, relative: " +
+              ", ".join(f"{f(x, 2)} at sigma* {s:g}" for s, x in pconst.items()) + f"{where}.")
         gm = st.manifest["params"]["steady_gamma_max"]
         L.append(f"- shear here up to gamma = {gm} (paper: {R.value('shear_gamma_max')}); the steady-state "
                  "figures are the mean over gamma >= 0.6 gamma_max.")
@@ -316,16 +343,17 @@ def section_fig13_18(st, R, L):
     M = plots.coulomb_slope(st)
     L.append(f"- paper: {R.quote('steady_approaches_cohesionless_envelope')}.")
     if cem and not math.isnan(M):
-        ok, where = _holds_at_each({r[2]: r[6] for r in cem}, lambda x: abs(x - M) < 0.25 * M)
-        _verdict(L, ok, f"the steady q*/p* ({', '.join(f(r[6]) for r in cem)}) is within 25 % of the cohesionless "
-                        f"{f(M)}{where}.")
+        ok, where = holds_at_each({r[2]: r[6] for r in cem},
+                                  lambda x: R.within("steady_approaches_cohesionless_envelope", x, M))
+        judge(L, R, "steady_approaches_cohesionless_envelope", ok,
+              f"the steady q*/p* ({', '.join(f(r[6]) for r in cem)}) is close to the cohesionless {f(M)}{where}.")
 
     _fig(L, "fig15_profiles", "Fig. 15: displacement profiles")
     L.append(f"- paper: {R.quote('band_localized_low_sigma')}; {R.quote('band_homogeneous_high_sigma')}.")
     if cem:
         frac = {r[2]: r[3] / sample_height_d(st, r[0]) for r in cem}
-        L.append("- here, the band over the sample's height at the end (H / height; localized below "
-                 f"{LOCALIZED_FRACTION:g}): " + ", ".join(f"{f(x)} at sigma* = {s:g}" for s, x in frac.items()) + ".")
+        L.append("- here, the band over the sample's height at the end (H / height): " +
+                 ", ".join(f"{f(x)} at sigma* = {s:g}" for s, x in frac.items()) + ".")
         # The final profile sums the whole shear, so a band that narrows late still reads wide there;
         # the increments of the steady part (Fig. 16) say where the sample shears at the end.
         frac_now = {r[2]: r[12] / sample_height_d(st, r[0]) for r in cem if r[12] == r[12]}
@@ -333,56 +361,53 @@ def section_fig13_18(st, R, L):
             for ref_id, localized in (("band_localized_low_sigma", True), ("band_homogeneous_high_sigma", False)):
                 sig = [s for s in R.d[ref_id]["conditions"]["sigma_star"] if s in fr]
                 if sig:
-                    ok, where = _holds_at_each({s: fr[s] for s in sig},
-                                               lambda x: (x < LOCALIZED_FRACTION) == localized)
-                    _verdict(L, ok, f"{label}{'localized' if localized else 'homogeneous'} at sigma* = "
-                             + ", ".join(f"{s:g} (H / height {f(fr[s])})" for s in sig) + f"{where}.")
+                    cut = R.tol(ref_id)
+                    ok, where = holds_at_each({s: fr[s] for s in sig}, lambda x: (x < cut) == localized)
+                    judge(L, R, ref_id, ok, f"{label}{'localized' if localized else 'homogeneous'} at sigma* = "
+                          + ", ".join(f"{s:g} (H / height {f(fr[s])})" for s in sig) + f"{where}.")
     _fig(L, "fig16_band_thickness", "Fig. 16: band thickness H/<d> and inertia number")
     L.append(f"- paper: H/<d> ~ {R.value('band_thickness_min')} as sigma* -> 0, growing linearly with sigma* up to "
-             f"the sample thickness ({R.value('band_thickness_max')} <d>); I = {R.value('inertia_number_at_0p02')} "
-             f"at sigma* = 0.02 and {R.value('inertia_number_at_0p4')} at 0.4 (H/<d> = 0.01/I: "
-             f"{R.value('band_thickness_at_0p02_from_inertia')}).")
+             f"the sample thickness ({R.value('band_thickness_max')} <d>).")
+    L.append(f"- the paper's inertia number (Eq. 16): I = gamma_dot <d> / sqrt(sigma_wall / rho) with gamma_dot = "
+             f"v_wall / H, and v_wall = 0.01 sqrt(sigma_wall / rho): I = 0.01 <d> / H, so its "
+             f"I = {R.value('inertia_number_at_0p02')} at sigma* = 0.02 and {R.value('inertia_number_at_0p4')} at 0.4 "
+             f"restate H = {R.value('band_thickness_at_0p02_from_inertia')} and "
+             f"{R.value('band_thickness_at_0p4_from_inertia')} <d>: they are not judged apart from H. I is judged "
+             "against the quasi-static bound only.")
     if cem:
         H = {r[2]: r[3] for r in cem}
-        I = {r[2]: r[4] for r in cem}
         hs = [sample_height_d(st, r[0]) for r in cem]
-        L.append("- here: " + ", ".join(f"H = {f(H[s])} <d> (sample {f(t)} <d>), I = {f(I[s])} at sigma* = {s:g}"
-                                        for s, t in zip(H, hs)) + ".")
+        L.append("- here (final profile): " + ", ".join(f"H = {f(H[s])} <d> (sample {f(t)} <d>) at sigma* = {s:g}"
+                                                        for s, t in zip(H, hs)) + ".")
         Hi = {r[2]: (r[12], r[13]) for r in cem}
-        I_inc = {s: I[s] * H[s] / Hi[s][0] for s in sorted(Hi) if Hi[s][0] > 0}  # I ~ 1 / H at the same wall speed
         L.append("- the band where the sample shears now, from the displacement increments between successive "
                  "profiles of the steady part (the same 10-90 % rule; the final profile also counts where a band "
                  "has been): " + ", ".join(f"H = {f(Hi[s][0])} +- {f(Hi[s][1], 2)} <d> at sigma* = {s:g}"
-                                           for s in sorted(Hi)) +
-                 "; I from it (I ~ 1 / H at the same wall speed): " +
-                 ", ".join(f"{f(i)} at {s:g}" for s, i in I_inc.items()) + ".")
+                                           for s in sorted(Hi)) + ".")
         s0 = min(H)
-        _verdict(L, abs(H[s0] - R.value("band_thickness_min")) <= 5,
-                 f"paper: band ~{R.value('band_thickness_min')} <d> at sigma* -> 0; here: {f(H[s0])} <d> at "
-                 f"sigma* = {s0:g} (within 5 <d>?).")
-        ss = sorted(H)
-        _verdict(L, all(H[b] >= H[a] - 1 for a, b in zip(ss, ss[1:])) if len(ss) >= 2 else None,
-                 "H grows with sigma*" + ("." if len(ss) >= 2 else " (one test)."))
-        if 0.02 in I:
-            ref = R.d["inertia_number_at_0p02"]
-            _verdict(L, ref["min"] <= I[0.02] <= ref["max"],
-                     f"I at sigma* = 0.02: paper {ref['value']} (range {ref['min']}-{ref['max']}), here {f(I[0.02])}.")
+        target = R.value("band_thickness_min")
+        judge(L, R, "band_thickness_min", R.within("band_thickness_min", H[s0], target),
+              f"band ~{target} <d> at sigma* -> 0: here {f(H[s0])} <d> at sigma* = {s0:g} (final profile).")
         if Hi:
             si = min(Hi)
-            _verdict(L, abs(Hi[si][0] - R.value("band_thickness_min")) <= 5 if Hi[si][0] == Hi[si][0] else None,
-                     f"from the increments: band ~{R.value('band_thickness_min')} <d> at sigma* -> 0 (paper); here "
-                     f"{f(Hi[si][0])} <d> at sigma* = {si:g} (within 5 <d>?).")
-            if 0.02 in I_inc:
-                ref = R.d["inertia_number_at_0p02"]
-                _verdict(L, ref["min"] <= I_inc[0.02] <= ref["max"],
-                         f"from the increments: I at sigma* = 0.02: paper {ref['value']} (range {ref['min']}-"
-                         f"{ref['max']}), here {f(I_inc[0.02])}.")
+            judge(L, R, "band_thickness_min",
+                  R.within("band_thickness_min", Hi[si][0], target) if Hi[si][0] == Hi[si][0] else None,
+                  f"from the increments: band ~{target} <d> at sigma* -> 0; here {f(Hi[si][0])} <d> at sigma* = {si:g}.")
+        ss = sorted(H)
+        judge(L, R, "band_thickness_linear_growth",
+              non_increasing([-H[s] for s in ss], R.tol("band_thickness_linear_growth")),
+              "H grows with sigma*: " + ", ".join(f"{f(H[s])} at {s:g}" for s in ss) + ".")
+        I = {r[2]: r[14] for r in cem}
+        ok, where = holds_at_each(I, lambda x: x < R.tol("inertia_quasistatic"))
+        judge(L, R, "inertia_quasistatic", ok,
+              "quasi-static: I from the band's shear rate (v_wall over the band where the sample shears now, the "
+              "increments' H) " + ", ".join(f"{f(i)} at sigma* {s:g}" for s, i in I.items()) + f"{where}.")
         h_sample = np.nanmax(hs) if hs else nan
         h_paper = float(R.value('band_thickness_max'))
         if h_sample < 0.8 * h_paper:
             L.append("- at this scale the sample is only about " + f(h_sample) +
-                     f" <d> high (paper: {R.value('band_thickness_max')} <d>): the band saturates much earlier, so the linear growth can only be "
-                     "seen over a short range.")
+                     f" <d> high (paper: {R.value('band_thickness_max')} <d>): the band saturates much earlier, so "
+                     "the linear growth can only be seen over a short range.")
         else:
             L.append("- the sample is about " + f(h_sample) + f" <d> high (paper: the band fills the sample at "
                      f"{R.value('band_thickness_max')} <d>).")
@@ -393,13 +418,14 @@ def section_fig13_18(st, R, L):
         be = [r[5] for r in cem]
         ce = mean_std([r[5] for r in coh])[0]
         spread = max(be) - min(be)
+        tol = R.tol("band_void_ratio_steady_common")
         L.append(f"- here: band e at the steady state {', '.join(f(x) for x in be)} (spread {f(spread)}); "
                  f"cohesionless {f(ce)}.")
-        _verdict(L, spread < 0.05 if len(be) >= 2 else None,
-                 "the same band void ratio for all sigma* (spread < 0.05)" + ("." if len(be) >= 2 else " (one test)."))
+        judge(L, R, "band_void_ratio_steady_common", spread < tol if len(be) >= 2 else None,
+              "the same band void ratio for all sigma*" + ("." if len(be) >= 2 else " (one test)."))
         if not math.isnan(ce):
-            ok, where = _holds_at_each({r[2]: r[5] for r in cem}, lambda x: abs(x - ce) < 0.05)
-            _verdict(L, ok, f"equal to the cohesionless steady-state value (within 0.05){where}.")
+            ok, where = holds_at_each({r[2]: r[5] for r in cem}, lambda x: abs(x - ce) <= tol)
+            judge(L, R, "band_void_ratio_steady_common", ok, f"equal to the cohesionless steady-state value{where}.")
 
     _fig(L, "fig18_kappa", "Fig. 18: proportion of cemented contacts in the band")
     L.append(f"- paper: {R.quote('steady_kappa_vanishes')}; {R.quote('steady_kappa_decay_faster_high_sigma')}.")
@@ -407,18 +433,21 @@ def section_fig13_18(st, R, L):
         ends = []
         for r in cem:
             s = st.series(r[0], "shear")
-            if s and len(s["band_kappa"]):
+            if s and len(s.get("band_kappa", [])):
                 k = s["band_kappa"]
                 k0 = k[np.isfinite(k)][0] if np.isfinite(k).any() else nan
-                ends.append((r[2], k0, st.value(r[0], "shear", "band_kappa")))
-        L.append("- here kappa in the band (first row -> end): " +
-                 ", ".join(f"sigma* {a:g}: {f(b)} -> {f(c)}" for a, b, c in ends) + ".")
-        ok, where = _holds_at_each({a: c for a, _, c in ends}, lambda c: c < 0.1)
-        _verdict(L, ok, f"kappa in the band below 0.1 at the end{where}.")
-        # Every test starts fully bonded and ends at the same gamma: a faster decay leaves a lower kappa there.
-        _verdict(L, all(b[2] < a[2] for a, b in zip(ends, ends[1:])) if len(ends) >= 2 else None,
-                 "kappa decays faster at higher sigma*: kappa in the band at the end (the same gamma) falls with "
-                 "sigma*: " + ", ".join(f"{f(c)} at {a:g}" for a, _, c in ends) + ".")
+                ends.append((r[2], k0, st.value(r[0], "shear", "band_kappa"), measures.half_life(s["gamma"], k)))
+        L.append("- here kappa in the band (first row -> end; gamma at which it halves): " +
+                 ", ".join(f"sigma* {a:g}: {f(b)} -> {f(c)}; {f(g) if g != math.inf else 'not within the shear'}"
+                           for a, b, c, g in ends) + ".")
+        tol = R.tol("steady_kappa_vanishes")
+        ok, where = holds_at_each({a: c for a, _, c, _ in ends}, lambda c: c < tol)
+        judge(L, R, "steady_kappa_vanishes", ok, f"kappa in the band vanishes at the end{where}.")
+        halves = [g for *_, g in ends]
+        decided = len(ends) >= 2 and any(g != math.inf for g in halves)
+        judge(L, R, "steady_kappa_decay_faster_high_sigma", non_increasing(halves, 0.0) if decided else None,
+              "kappa decays faster at higher sigma*: the gamma at which kappa in the band halves, by sigma*: " +
+              ", ".join(f"{f(g) if g != math.inf else 'beyond the end'} at {a:g}" for a, _, _, g in ends) + ".")
 
 
 def section_steady_rupture(st, R, L):
@@ -431,12 +460,13 @@ def section_steady_rupture(st, R, L):
     lost = [n for pair in pairs for n in pair if n and st.done(n) and n not in drawn]
     if lost:
         L.append(f"- no curve of {', '.join(lost)}: its series.csv is not in this checkout.")
-    L.append("- not in the paper: the SPEC's measure (`displacement`) counts towards the rupture criterion every "
-             "motion of a bonded pair, the NLGS creep of a sticking bond included; the studies' steady shears use "
-             "`plastic`, which counts the steps at a threshold only (README, \"The studies\"; converged in dt and "
-             "tol at 400 disks: results/conv-long/).")
+    own = _rupture_of(st, "steady")
+    L.append("- the paper's rule (`displacement`, the SPEC's) counts towards Omega every motion of a bonded pair, the "
+             "NLGS creep of a sticking bond included; `plastic` counts only the steps at a threshold (README, \"The "
+             "studies\"; converged in dt and tol at 400 disks: results/conv-long/). This study's steady shears use "
+             f"`{own}`; the variant beside them is not among Figs. 13-18.")
     L.append("")
-    L.append("| run | rupture | gamma | peak q* | steady q* | steady q*/p* | e end | kappa end | band kappa | "
+    L.append("| run | rupture | gamma | first peak q* | steady q* | steady q*/p* | e end | kappa end | band kappa | "
              "band H/<d> | bonds formed / broken (run) |")
     L.append("|---|---|---|---|---|---|---|---|---|---|---|")
     for v, same in pairs:
@@ -448,7 +478,7 @@ def section_steady_rupture(st, R, L):
                 continue
             g = lambda k: st.value(n, "shear", k)  # noqa: E731
             count = lambda k: (st.summary(n).get(k) or {}).get("value", nan)  # noqa: E731
-            L.append(f"| {n} | {st.meta(n).get('rupture', 'plastic')} | {f(g('gamma'))} | {f(g('peak_q_star'))} | "
+            L.append(f"| {n} | {st.meta(n).get('rupture', 'plastic')} | {f(g('gamma'))} | {f(early_peak(st, n)[0])} | "
                      f"{f(g('steady_q_star'))} | {f(g('steady_ratio'))} | {f(g('void_ratio'))} | {f(g('kappa'))} | "
                      f"{f(g('band_kappa'))} | {f(g('band_thickness_d'))} | "
                      f"{f(count('bonds_formed'), 6)} / {f(count('bonds_broken'), 6)} |")
@@ -466,6 +496,11 @@ def section_fig19(st, R, L):
         rr = sorted(by[d], key=lambda r: r[1])
         L.append(f"- densified at sigma* = {d:g} (e = {f(rr[0][-1])}): yield (p*, q*) = " +
                  ", ".join(f"({f(r[5])}, {f(r[6])}) at sigma* {r[1]:g}" for r in rr) + ".")
+    old_rule = [r[0] for r in rows if r[12] == "summary, largest q*"]
+    if old_rule:
+        L.append("- the yield points of " + ", ".join(old_rule) + " are their summaries' largest q* (made before "
+                 "cemcd took the first peak, and their rows are not in this checkout): where a sample compacts "
+                 "after its collapse, that is not the rigid peak.")
     # Tests under tension whose sample tore apart: in the confinement (no yield point), or in the shear
     # after its peak (the yield point stands; the pulling wall then ran away with the disks bonded to it).
     torn_confined = [r for r in rows if st.torn(r[0], "confine")]
@@ -487,9 +522,9 @@ def section_fig19(st, R, L):
         s0 = sorted(common)[0]
         q = [(d, [r[6] for r in by[d] if r[1] == s0][0], by[d][0][-1]) for d in sorted(by)]
         q.sort(key=lambda x: -x[2])  # by decreasing e
-        _verdict(L, all(b[1] >= a[1] for a, b in zip(q, q[1:])),
-                 f"the yield stress at sigma* = {s0:g} grows as e decreases: " +
-                 ", ".join(f"q* = {f(b)} at e = {f(c)}" for _, b, c in q) + ".")
+        judge(L, R, "compactness_yield_grows_as_e_decreases", all(b[1] >= a[1] for a, b in zip(q, q[1:])),
+              f"the yield stress at sigma* = {s0:g} grows as e decreases: " +
+              ", ".join(f"q* = {f(b)} at e = {f(c)}" for _, b, c in q) + ".")
 
 
 def _first_case(st, study: str, coh: bool | None = None) -> dict | None:
@@ -631,13 +666,18 @@ def write_report(out) -> Path:
     st = Study(Path(out))
     R = Ref()
     P = st.manifest["params"]
-    L = [f"# cemcd studies: {st.manifest['scale']} scale", "",
+    protocol, Q = report_micro._protocol(st)
+    densified = ("each densified from the finished aggregate" if Q.get("densify_from") == "aggregate" else
+                 "densified along one loading path (each sample from the previous one)")
+    L = [f"# cemcd studies: {st.manifest['scale']} scale (protocol {protocol})", "",
          "Generated by `scripts/studies/run_studies.py` (figures: `plots.py`, this page: `report.py`). "
          "Each figure is set beside what the paper states (`reference/paper_values.json`); the verdicts are "
-         "computed from the numbers shown, with the criterion stated.", "",
-         "## Set-up and scale-downs", "",
+         "computed from the numbers shown, each with its criterion and tolerance, which that file states "
+         "(`verdict`; most tolerances are chosen there, the paper giving none)."]
+    report_micro.section_departures(st, R, L)
+    L += ["", "## Set-up and scale-downs", "",
          f"- {P['n']} disks (paper: {R.value('construction_n_disks')}); diameters uniform in [0.4, 1.6] <d>; "
-         "one aggregation (seed 1) per material, densified along one loading path (each sample from the previous one) at sigma* in " + f"{P['densify_sigma']}.",
+         f"one aggregation (seed 1) per material, {densified} at sigma* in " + f"{P['densify_sigma']}.",
          "- cohesionless reference: h = sigma_a = mu_r = 0 in [construction], [initial], [residual]; "
          "stress_scale 3 kPa as for the cemented material.",
          f"- construction stages: [solver] {_solver_of(st, 'samples')}; tests (confine, shear): "
@@ -676,8 +716,8 @@ def write_report(out) -> Path:
             L.append(f"Not counted and not shown: {len(stale)} runs whose results are of an earlier case (their case "
                      f"changed since; the same command re-runs them): {', '.join(stale)}.")
     at = len(L)
-    for sec in (section_fig08, section_fig10, section_fig11_12, section_fig13_18, section_steady_rupture, section_fig19,
-                section_convergence):
+    for sec in (section_fig08, section_fig10, section_fig11_12, section_fig13_18, section_steady_rupture,
+                report_micro.section_breakage, report_micro.section_fabric, section_fig19, section_convergence):
         try:
             sec(st, R, L)
         except Exception as e:  # a section whose data is missing must not stop the report

@@ -90,12 +90,12 @@ PROTOCOLS = {
             "densification along one loading path: each densified sample starts from the one at the previous "
             "sigma*, not from the finished aggregate (it settles faster; the paper densifies each sample from "
             "the aggregate)",
-            "the aggregation stops at max_time = 200 s of simulated time (it timed out at 10,000 disks with the "
-            "kinetic energy at 2.6e-3 of its start, above its ke_ratio 1e-3)",
+            "the aggregation stops at its criterion (ke_ratio 1e-3) or at max_time = 200 s of simulated time, "
+            "whichever comes first (the paper runs it until the velocities vanish)",
             "the cemented steady shears count towards Omega only a bond's motion in steps at a threshold "
             "(contact.rupture = plastic): with the paper's displacement rule the creep the NLGS tolerance leaves "
-            "breaks sticking bonds and kappa moved with dt and tol (results/conv-long); the paper's rule ran "
-            "beside them at sigma* 0.02 only",
+            "breaks sticking bonds and kappa moved with dt and tol (results/conv-long); the paper's rule runs "
+            "beside them only at the scale's steady_spec_rupture_sigma (paper scale: 0.02)",
             "the steady shears end at gamma = 2.5 (the paper's), where the volume at sigma* 0.02 still moves",
             "the steady shears write a row every 0.005 of gamma: their rigid initial peak (within ~1e-4 of "
             "eps_q) falls between rows",

@@ -107,14 +107,16 @@ YieldPoint find_yield(const std::vector<ShearSample>& h, double window) {
   y.max_eps_q = h[largest].eps_q;
   y.max_gamma = h[largest].gamma;
   // The first running maximum that the next window of eps_q does not exceed
-  // (the largest q* qualifies, so there is always one).
+  // (the largest q* qualifies, so there is always one). A row one window
+  // later counts as inside it, whatever the rounding of the difference.
   std::size_t peak = largest;
   double best = -INFINITY;
+  const double reach = window * (1.0 + 1e-9);
   for (std::size_t k = 0; k < h.size(); ++k) {
     if (!(h[k].q_star >= best)) continue;
     best = h[k].q_star;
     bool exceeded = false;
-    for (std::size_t j = k + 1; j < h.size() && h[j].eps_q - h[k].eps_q <= window; ++j)
+    for (std::size_t j = k + 1; j < h.size() && h[j].eps_q - h[k].eps_q <= reach; ++j)
       if (h[j].q_star > h[k].q_star) {
         exceeded = true;
         break;

@@ -32,12 +32,14 @@ def cemcd(*args, cwd=None):
     return subprocess.run([str(CEMCD), *map(str, args)], capture_output=True, text=True, cwd=cwd, timeout=60)
 
 
+@pytest.mark.parametrize("protocol", sorted(studies.PROTOCOLS))
 @pytest.mark.parametrize("scale", sorted(studies.SCALES))
-def test_cases_are_valid_toml_with_known_structure(scale, tmp_path):
-    runs = studies.build_runs(scale)
+def test_cases_are_valid_toml_with_known_structure(scale, protocol, tmp_path):
+    runs = studies.build_runs(scale, protocol)
+    Q = studies.PROTOCOLS[protocol]
     names = [r.name for r in runs]
     assert len(names) == len(set(names))
-    studies.write_cases(runs, tmp_path, scale)
+    studies.write_cases(runs, tmp_path, scale, protocol)
     by = {r.name: r for r in runs}
     for r in runs:
         case = tomllib.loads((tmp_path / "cases" / f"{r.name}.toml").read_text())
@@ -48,20 +50,64 @@ def test_cases_are_valid_toml_with_known_structure(scale, tmp_path):
         if r.meta.get("material") == "coh":
             for t in ("construction", "initial", "residual"):
                 assert case[t] == {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0}
-        # The rupture measure: plastic for the cemented steady shears and their convergence study (converged
-        # in dt and tol, results/conv-long/), the SPEC's (no key) for every other run.
-        plastic = r.study == "conv" or (r.study == "steady" and r.meta.get("material") == "cem")
-        assert case.get("contact", {}).get("rupture") == ("plastic" if plastic else None), r.name
-        if r.study == "steady_rupture":  # the SPEC's measure beside a steady shear: the same case otherwise
-            same = tomllib.loads((tmp_path / "cases" / f"{r.name.removesuffix('_displacement')}.toml").read_text())
-            same.pop("contact")
-            assert case == same and r.meta["rupture"] == "displacement", r.name
+        # The rupture measure: the protocol's for the cemented steady shears and their convergence study (v1:
+        # plastic, converged in dt and tol, results/conv-long/; the paper's: displacement, no key), its variant
+        # beside them, the SPEC's (no key) for every other run.
+        if r.study == "conv" or (r.study == "steady" and r.meta.get("material") == "cem"):
+            rupture = Q["steady_rupture"]
+        elif r.study == "steady_rupture":
+            rupture = Q["variant_rupture"]
+        else:
+            rupture = "displacement"
+        assert case.get("contact", {}).get("rupture", "displacement") == rupture, r.name
+        if r.study == "steady_rupture":  # the other measure beside a steady shear: the same case otherwise
+            same = tomllib.loads((tmp_path / "cases" / f"{r.name.rsplit('_', 1)[0]}.toml").read_text())
+            same.pop("contact", None)
+            case.pop("contact", None)
+            assert case == same and r.meta["rupture"] == rupture, r.name
+        if r.study in ("steady", "steady_rupture"):
+            assert case["output"].get("every_step_to_gamma", 0.0) == Q["steady_every_step_to_gamma"], r.name
     # Dependency order: every source is scheduled before (sorted by priority) or is a sample run.
     man = json.loads((tmp_path / "study.json").read_text())
-    assert {r["name"] for r in man["runs"]} == set(names)
+    assert {r["name"] for r in man["runs"]} == set(names) and man["protocol"] == protocol
     assert studies.select(runs, ["steady"]) and all(
         r.study in ("steady", "steady_rupture", "samples") for r in studies.select(runs, ["steady"]))
-    assert (scale == "paper") == any(r.study == "steady_rupture" for r in runs)
+    assert (scale == "paper" or protocol == "paper") == any(r.study == "steady_rupture" for r in runs)
+
+
+@pytest.mark.parametrize("scale,out", [("paper", "results/paper-study"), ("small", "results/small")])
+def test_protocol_v1_is_what_the_committed_studies_ran(scale, out, tmp_path):
+    # Protocol v1 writes, byte for byte, the case files of the committed studies: their runs stay of their
+    # cases (not stale), so the report is regenerated from them.
+    studies.write_cases(studies.build_runs(scale, "v1"), tmp_path, scale, "v1")
+    committed = {p.name: p.read_text() for p in (ROOT / out / "cases").glob("*.toml")}
+    made = {p.name: p.read_text() for p in (tmp_path / "cases").glob("*.toml")}
+    assert committed and made == committed
+
+
+def test_the_paper_protocol_departs_from_v1_where_it_says(tmp_path):
+    # The paper's protocol (Sec. III): each densified sample from the finished aggregate, the aggregation to
+    # its own criterion, the displacement rule in every cemented steady shear with plastic beside it at every
+    # sigma*, steady shears to gamma 4 at the paper's scale with a row every step to gamma 0.01.
+    runs = {r.name: r for r in studies.build_runs("paper", "paper")}
+    P = studies.params("paper", "paper")
+    assert P["steady_gamma_max"] == 4.0 and studies.params("paper", "v1")["steady_gamma_max"] == 2.5
+    for mat in ("cem", "coh"):
+        dens = [r for r in runs.values() if r.name.startswith(f"dens_{mat}_")]
+        assert len(dens) == len(P["densify_sigma"]) and all(r.deps == [f"agg_{mat}"] for r in dens)
+        agg = runs[f"agg_{mat}"].case["stage"][0]
+        assert agg["kind"] == "aggregate" and agg["ke_ratio"] == 1e-3 and agg["max_time"] >= 10 * 200.0
+    for s in P["steady_sigma"]:
+        main, variant = runs[f"steady_cem_s{studies.fmt_sigma(s)}"], runs[f"steady_cem_s{studies.fmt_sigma(s)}_plastic"]
+        assert "contact" not in main.case and variant.case["contact"] == {"rupture": "plastic"}
+        for r in (main, variant):
+            assert r.case["stage"][1]["gamma_max"] == 4.0 and r.case["output"]["every_step_to_gamma"] == 0.01
+    v1 = {r.name: r for r in studies.build_runs("paper", "v1")}
+    assert v1["dens_cem_s0.03"].deps == ["dens_cem_s0.01"] and v1["steady_cem_s0.02"].case["contact"] == {
+        "rupture": "plastic"}
+    # The convergence samples and yield tests are the same cases in both protocols.
+    for n in ("conv_sample_seed1", "convy_seed1_sf0.0005_tol1e-05"):
+        assert studies.to_toml(v1[n].case) == studies.to_toml(runs[n].case), n
 
 
 @needs_cemcd
@@ -119,10 +165,11 @@ def test_cemcd_parses_every_generated_case(scale, tmp_path):
             assert p.returncode == 0, (r.name, p.stderr)
 
 
-def _fake_study(out: Path, scale: str = "small"):
-    """A synthetic study: every run of the scale 'finished' with made-up numbers."""
-    runs = studies.build_runs(scale)
-    studies.write_cases(runs, out, scale)
+def _fake_study(out: Path, scale: str = "small", protocol: str = "v1"):
+    """A synthetic study: every run of the scale 'finished' with made-up numbers (protocol v1: the
+    committed studies')."""
+    runs = studies.build_runs(scale, protocol)
+    studies.write_cases(runs, out, scale, protocol)
     header = ("step,time,stage,gamma,p_star,q_star,eps_p,eps_q,void_ratio,y_wall,kappa,band_void_ratio,band_kappa,"
               "band_thickness_d,inertia_number")
     timings = {}
@@ -194,12 +241,16 @@ def test_plots_and_report_on_synthetic_study(tmp_path):
     assert "the yield tests' dt" in text
 
 
-def _steady_shape(out: Path, name: str, q_of_gamma, band_d: float, steady_q: float, band_kappa: float = 0.02):
-    """Rewrite a fake steady shear: q*(gamma) every 0.005 of gamma to 1, its steady q* and band thickness."""
+def _steady_shape(out: Path, name: str, q_of_gamma, band_d: float, steady_q: float, band_kappa: float = 0.02,
+                  dense: bool = False):
+    """Rewrite a fake steady shear: q*(gamma) every 0.005 of gamma to 1 (dense: also every 5e-5 of gamma to
+    0.01, as rows every step would be), its steady q* and band thickness; kappa in the band falls linearly
+    from 1 to band_kappa."""
     d = out / "runs" / name
     lines = ["step,time,stage,gamma,p_star,q_star,eps_p,eps_q,void_ratio,y_wall,kappa,band_kappa"]
-    for k in range(1, 201):
-        g = 0.005 * k
+    gammas = [5e-5 * k for k in range(1, 200)] if dense else []
+    gammas += [0.005 * k for k in range(2 if dense else 1, 201)]
+    for k, g in enumerate(gammas):
         lines.append(f"{k},{k},shear,{g},0.05,{q_of_gamma(g)},0,{g},0.3,0.25,0.5,{1 - (1 - band_kappa) * g}")
     (d / "series.csv").write_text("\n".join(lines) + "\n")
     summ = json.loads((d / "summary.json").read_text())
@@ -210,59 +261,84 @@ def _steady_shape(out: Path, name: str, q_of_gamma, band_d: float, steady_q: flo
     (d / "summary.json").write_text(json.dumps(summ))
 
 
-def test_steady_verdicts_initial_peak_and_localization(tmp_path):
-    # Fig. 13's peak is the paper's initial one (gamma <= report.STEADY_EARLY_GAMMA), not the largest q* of the
-    # whole shear; Fig. 15's localization is H against the sample's height (25 <d> in the fake study).
+def _verdict(text: str, claim_start: str) -> str:
+    """The verdict tag of the line whose claim starts with `claim_start` (a test failure if none)."""
+    for line in text.splitlines():
+        for tag in ("**agrees**", "**does not agree**", "**not decidable here**"):
+            if line.startswith(f"- {tag}: {claim_start}"):
+                return tag
+    raise AssertionError(f"no verdict '{claim_start}' in the report")
+
+
+def test_steady_initial_peak_is_judged_only_where_the_rows_resolve_it(tmp_path):
+    # Fig. 13's initial peak is the first rigid peak (report.early_peak: measures.first_peak over gamma <=
+    # report.STEADY_EARLY_GAMMA), not the largest q* of the shear; rows every 0.005 of gamma cannot show a peak
+    # within ~1e-4 of eps_q, so with them the verdict is not decidable.
     _fake_study(tmp_path)
-    peak_early = lambda g: 0.03 if abs(g - 0.01) < 1e-9 else (0.04 if abs(g - 0.8) < 1e-9 else 0.01)  # noqa: E731
+    rigid = lambda g: 0.03 if abs(g - 1e-4) < 1e-12 else (0.04 if abs(g - 0.8) < 1e-9 else 0.01)  # noqa: E731
     ramp_late = lambda g: 0.03 if abs(g - 0.6) < 1e-9 else min(0.02, 0.005 + 0.1 * g)  # noqa: E731
-    _steady_shape(tmp_path, "steady_cem_s0.02", peak_early, 10.0, 0.01)   # localized: 0.4 of the height
-    _steady_shape(tmp_path, "steady_cem_s0.08", ramp_late, 22.0, 0.02)    # 0.88: homogeneous
-    for n in ("steady_cem_s0.15", "steady_cem_s0.3"):
-        _steady_shape(tmp_path, n, lambda g: 0.02, 24.0, 0.02)
-    st = Study(tmp_path)
-    q, g, dg = report.early_peak(st, "steady_cem_s0.02")
-    assert (q, g, dg) == (0.03, 0.01, pytest.approx(0.005))
-    assert report.early_peak(st, "steady_cem_s0.08")[0] == pytest.approx(0.01)
-    assert report.sample_height_d(st, "steady_cem_s0.02") == pytest.approx(25.0)
+    for dense in (False, True):
+        _steady_shape(tmp_path, "steady_cem_s0.02", rigid, 10.0, 0.01, dense=dense)
+        _steady_shape(tmp_path, "steady_cem_s0.08", ramp_late, 22.0, 0.02, dense=dense)
+        for n in ("steady_cem_s0.15", "steady_cem_s0.3"):
+            _steady_shape(tmp_path, n, lambda g: 0.02, 24.0, 0.02, dense=dense)
+        st = Study(tmp_path)
+        assert report.resolves_start(st, "steady_cem_s0.02") == dense
+        text = report.write_report(tmp_path).read_text()
+        if not dense:
+            assert _verdict(text, "an initial peak above the residual strength") == "**not decidable here**"
+            assert "come every ~0.005 of gamma and miss a peak" in text
+            continue
+        q, g, _ = report.early_peak(st, "steady_cem_s0.02")
+        assert (q, g) == (0.03, pytest.approx(1e-4))
+        # At 0.08 the largest q* (0.03 at gamma 0.6) is 1.5 x the steady q*, but there is no initial peak.
+        assert report.early_peak(st, "steady_cem_s0.08")[0] == pytest.approx(0.01)
+        assert ("**does not agree**: an initial peak above the residual strength (ratio to the steady q* > 1 + 0.1) "
+                "at sigma* 0.02, 0.08, 0.15; not at 0.08, 0.15.") in text
+        assert "sigma* 0.02: 3 (q* 0.03 at gamma 0.0001)" in text
+        assert _verdict(text, "no initial peak above") == "**agrees**"
+        assert "[criterion (`steady_peak_then_residual_undamaged`): " in text and "tolerance 0.1 (relative)" in text
+
+
+def test_localization_and_kappa_verdicts_name_where_they_fail(tmp_path):
+    # Fig. 15's localization is H against the sample's height (25 <d> in the fake study), against the file's
+    # 0.75; Fig. 18: kappa in the band below the file's 0.05 at the end, and its half-life shorter at higher
+    # sigma*.
+    _fake_study(tmp_path)
+    flat = lambda g: 0.02  # noqa: E731
+    _steady_shape(tmp_path, "steady_cem_s0.02", flat, 10.0, 0.02, 0.4)   # localized: 0.4 of the height
+    _steady_shape(tmp_path, "steady_cem_s0.08", flat, 22.0, 0.02, 0.3)   # 0.88: homogeneous
+    _steady_shape(tmp_path, "steady_cem_s0.15", flat, 24.0, 0.02, 0.2)
+    _steady_shape(tmp_path, "steady_cem_s0.3", flat, 24.0, 0.02, 0.04)
+    assert report.sample_height_d(Study(tmp_path), "steady_cem_s0.02") == pytest.approx(25.0)
     text = report.write_report(tmp_path).read_text()
-    # At 0.08 the largest q* (0.03 at gamma 0.6) is 1.5 x the steady q*, but there is no initial peak.
-    assert "**does not agree**: an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15; not at 0.08, 0.15." in text
-    assert "sigma* 0.02: 3 (q* 0.03 at gamma 0.01)" in text and "sigma* 0.08: 0.5 (q* 0.01" in text
-    assert "**agrees**: no initial peak (ratio <= 1.1) at sigma* > 0.15" in text
     assert "**does not agree**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.88); not at 0.08." in text
     assert "**agrees**: homogeneous at sigma* = 0.15 (H / height 0.96), 0.3 (H / height 0.96)." in text
-    assert "**does not agree**: kappa decays faster at higher sigma*" in text  # the same band kappa everywhere
-    # With an initial peak at 0.08 and 0.15 and a thin band at 0.08 too, both verdicts turn.
-    _steady_shape(tmp_path, "steady_cem_s0.02", peak_early, 10.0, 0.01, 0.4)
-    _steady_shape(tmp_path, "steady_cem_s0.08", peak_early, 12.0, 0.01, 0.3)
-    _steady_shape(tmp_path, "steady_cem_s0.15", peak_early, 24.0, 0.01, 0.2)
-    _steady_shape(tmp_path, "steady_cem_s0.3", lambda g: 0.02, 24.0, 0.02, 0.1)
+    # kappa halves (from ~1) at gamma ~1 / (2 (1 - k_end)): faster at higher sigma*.
+    assert _verdict(text, "kappa decays faster at higher sigma*") == "**agrees**"
+    assert "0.836 at 0.02, 0.717 at 0.08, 0.627 at 0.15, 0.523 at 0.3" in text  # from the first row, gamma 0.005
+    assert "**does not agree**: kappa in the band vanishes at the end; not at 0.02, 0.08, 0.15." in text
+    _steady_shape(tmp_path, "steady_cem_s0.08", flat, 12.0, 0.02, 0.45)
     text = report.write_report(tmp_path).read_text()
-    assert "**agrees**: an initial peak above the residual strength (ratio > 1.1) at sigma* <= 0.15." in text
     assert "**agrees**: localized at sigma* = 0.02 (H / height 0.4), 0.08 (H / height 0.48)." in text
-    assert ("**agrees**: kappa decays faster at higher sigma*: kappa in the band at the end (the same gamma) falls "
-            "with sigma*: 0.4 at 0.02, 0.3 at 0.08, 0.2 at 0.15, 0.1 at 0.3.") in text
-    # A claim over several sigma* that fails names where: 0.1 at 0.3 is not below 0.1 either.
-    assert "**does not agree**: kappa in the band below 0.1 at the end; not at 0.02, 0.08, 0.15, 0.3." in text
+    assert _verdict(text, "kappa decays faster at higher sigma*") == "**does not agree**"
 
 
 def test_steady_verdicts_against_the_cohesionless_name_where_they_fail(tmp_path):
     # Figs. 14 and 17 compare each cemented steady shear with the cohesionless one (0.5 and 0.3 in the fake
-    # study); a failing verdict names the sigma* where it fails, as the others over several sigma* do.
+    # study) with the file's tolerances (10 % relative, 0.02); a failing verdict names the sigma* where it fails.
     _fake_study(tmp_path)
     text = report.write_report(tmp_path).read_text()
-    assert "**agrees**: the steady q*/p* (0.5, 0.5, 0.5, 0.5) is within 25 % of the cohesionless 0.5." in text
-    assert "**agrees**: equal to the cohesionless steady-state value (within 0.05)." in text
+    assert "**agrees**: the steady q*/p* (0.5, 0.5, 0.5, 0.5) is close to the cohesionless 0.5." in text
+    assert "**agrees**: equal to the cohesionless steady-state value." in text
     d = tmp_path / "runs" / "steady_cem_s0.02"
     summ = json.loads((d / "summary.json").read_text())
-    summ["stages"][-1]["steady_ratio"]["value"] = 0.7       # 40 % above 0.5
-    summ["stages"][-1]["band_void_ratio"]["value"] = 0.36   # 0.06 above 0.3
+    summ["stages"][-1]["steady_ratio"]["value"] = 0.56     # 12 % above 0.5
+    summ["stages"][-1]["band_void_ratio"]["value"] = 0.325  # 0.025 above 0.3
     (d / "summary.json").write_text(json.dumps(summ))
     text = report.write_report(tmp_path).read_text()
-    assert ("**does not agree**: the steady q*/p* (0.7, 0.5, 0.5, 0.5) is within 25 % of the cohesionless 0.5; "
-            "not at 0.02.") in text
-    assert "**does not agree**: equal to the cohesionless steady-state value (within 0.05); not at 0.02." in text
+    assert "**does not agree**: the steady q*/p* (0.56, 0.5, 0.5, 0.5) is close to the cohesionless 0.5; not at 0.02." in text
+    assert "**does not agree**: equal to the cohesionless steady-state value; not at 0.02." in text
 
 
 def _two_profiles(out: Path, name: str, lo0: float, hi0: float, lo1: float, hi1: float):
@@ -379,6 +455,9 @@ def test_a_redraw_without_series_keeps_the_curves_the_figures_had(tmp_path):
         c = line.split(",")
         if c[0] == "steady_cem_s0.02":
             c[h.index("band_thickness_incremental_d")], c[h.index("band_thickness_incremental_std_d")] = "12.5", "1.5"
+            # ... and the band's inertia number it implies (I of the final band scaled by H_final / H_increments)
+            c[h.index("inertia_number_band")] = repr(float(c[h.index("inertia_number")]) *
+                                                     float(c[h.index("band_thickness_d")]) / 12.5)
             f16[i] = ",".join(c)
     (figdir / "fig16_band_thickness.csv").write_text("\n".join(f16) + "\n")
     before["fig16_band_thickness"] = (figdir / "fig16_band_thickness.csv").read_text()
