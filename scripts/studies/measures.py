@@ -56,7 +56,8 @@ def yield_point(eps_q, eps_p, p, q) -> dict:
         end += 1
     a, b = (k - 1, k) if end == k and k > 0 else (k, end)
     dp, dq = float(eps_p[b] - eps_p[a]), float(eps_q[b] - eps_q[a])
-    psi = math.degrees(math.asin(max(-1.0, min(1.0, -dp / dq)))) if dq != 0 else nan
+    # As cemcd computes it (times 180, then over pi), to the same bits.
+    psi = math.asin(max(-1.0, min(1.0, -dp / dq))) * 180.0 / math.pi if dq != 0 else nan
     return {"index": k, "q_star": float(q[k]), "p_star": float(p[k]), "eps_q": float(eps_q[k]),
             "d_eps_p": dp, "d_eps_q": dq, "dilatancy_angle": psi, "softens": bool(np.nanmin(q[k:]) < q[k])}
 
@@ -123,14 +124,16 @@ def normality_deviation(p, q, d_eps_p, d_eps_q) -> list[float]:
 
 def curvature_ratio(p, q) -> float:
     """Squared residual of a parabola through (p, q) over that of a straight line: well below 1 when the
-    points lie on a curve (nan with fewer than 4 points, where a parabola through 3 fits anything; 0 / 0
-    when both fit exactly)."""
+    points lie on a curve (nan with fewer than 4 points, where a parabola through 3 fits anything; 1 for
+    points on a straight line)."""
     p, q = np.asarray(p, float), np.asarray(q, float)
     if p.size < 4:
         return nan
     r2 = float(np.sum((np.polyval(np.polyfit(p, q, 2), p) - q) ** 2))
     r1 = float(np.sum((np.polyval(np.polyfit(p, q, 1), p) - q) ** 2))
-    return r2 / r1 if r1 > 0 else nan
+    if r1 <= 1e-20 * float(np.sum(q ** 2)):
+        return 1.0  # on a straight line to round-off: a parabola does no better
+    return r2 / r1
 
 
 def slope_over_tail(x, y, fraction: float) -> float:

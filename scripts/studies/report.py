@@ -68,7 +68,7 @@ def section_fig08(st, R, L):
         share = measures.covered_share(e, lo, hi)
         judge(L, R, "compactness_void_ratio_range", min(e) <= lo + tol and max(e) >= hi - tol,
               f"the densified void ratios span the paper's range {lo}-{hi}: here {f(min(e))}-{f(max(e))}, "
-              f"{f(100 * share, 2)} % of it.")
+              f"{f(100 * share)} % of it.")
     report_micro.fabric_verdict(st, R, L)
 
 

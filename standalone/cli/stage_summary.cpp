@@ -217,9 +217,9 @@ std::string shear_stage_record(const World& world, const StageEnd& end, const Ca
   j["bond_breaks_in_band"] = breaks_json(in_band);
   j["bond_breaks_outside_band"] = breaks_json(outside);
   j["bond_breaks_band_note"] =
-      "the stage's ruptures whose contact point was, at the rupture, inside the final band's slab [band_y_lo, "
-      "band_y_hi] as a fraction of the sample's height ((y - y_bottom) / (y_top - y_bottom) then against the "
-      "band's now), and the others";
+      "the stage's ruptures inside the final band and outside it: each placed by its contact point's height as a "
+      "fraction of the sample's height at the rupture, (y - y_bottom) / (y_top - y_bottom), against the band's "
+      "slab [band_y_lo, band_y_hi] as a fraction of the height at the end";
   if (shear.start_fabric && !shear.start_fabric->empty())
     j["fabric_start"] = ordered_json::parse(*shear.start_fabric);
   j["fabric"] = ordered_json::parse(fabric_record(world));
