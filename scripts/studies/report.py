@@ -286,9 +286,10 @@ def section_fig13_18(st, R, L):
                            f"{'' if res else f', rows every ~{f(dg)} of gamma'})" for s, q, g, dg, qs, res in early) + ".")
         up = 1 + R.tol("steady_peak_then_residual_undamaged")
         flat = 1 + R.tol("steady_no_peak_damaged")
+        damaged = R.d["steady_confinement_damage_threshold"]["min"]  # above it, damaged in the confinement: no peak
         for ref_id, sel, test, word in (
-                ("steady_peak_then_residual_undamaged", lambda s: s <= 0.15, lambda x: x > up, "an initial peak above"),
-                ("steady_no_peak_damaged", lambda s: s > 0.15, lambda x: x <= flat, "no initial peak above")):
+                ("steady_peak_then_residual_undamaged", lambda s: s <= damaged, lambda x: x > up, "an initial peak above"),
+                ("steady_no_peak_damaged", lambda s: s > damaged, lambda x: x <= flat, "no initial peak above")):
             pick = [(s, q / qs if qs else nan, res) for s, q, g, dg, qs, res in early if sel(s)]
             if not pick:
                 continue
