@@ -1,4 +1,5 @@
 #include "case_file.hpp"
+#include "case_table.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -70,7 +71,8 @@ class CaseReader {
     def_.source = source_;
   }
 
-  CaseDef read(const toml::table& root) {
+  // whole_case false: only each table and key (check_keys), not the case as a whole.
+  CaseDef read(const toml::table& root, bool whole_case = true) {
     for (auto&& [k, node] : root) {
       const std::string name(k.str());
       const TableSpec* t = reg_.find_table(name);
@@ -89,7 +91,7 @@ class CaseReader {
       else
         throw InputError(name, fmt::format("expected a table [{}], got {}{}", name, describe(node), where(name, node)));
     }
-    check_whole(root);
+    if (whole_case) check_whole(root);
     return std::move(def_);
   }
 
@@ -351,19 +353,31 @@ class CaseReader {
 
 }  // namespace
 
-LoadedCase parse_case(std::string_view toml_text, const std::string& source_name,
-                      const std::vector<std::string>& overrides) {
-  toml::table root;
+toml::table parse_toml(std::string_view toml_text, const std::string& source_name) {
   try {
-    root = toml::parse(toml_text, std::string_view(source_name));
+    return toml::parse(toml_text, std::string_view(source_name));
   } catch (const toml::parse_error& e) {
     const auto& at = e.source().begin;
     throw InputError(fmt::format("{}:{}:{}", source_name, at.line, at.column),
                      fmt::format("TOML syntax error: {}", e.description()));
   }
+}
+
+void check_keys(const toml::table& root, const std::string& source_name,
+                const std::map<std::string, std::string>& origin) {
+  CaseReader(source_name, origin).read(root, false);
+}
+
+LoadedCase parse_case(std::string_view toml_text, const std::string& source_name,
+                      const std::vector<std::string>& overrides) {
+  toml::table root = parse_toml(toml_text, source_name);
   std::map<std::string, std::string> origin;
   for (const auto& text : overrides) apply_override(root, text, origin);
+  return check_case(root, source_name, origin);
+}
 
+LoadedCase check_case(const toml::table& root, const std::string& source_name,
+                      const std::map<std::string, std::string>& origin) {
   LoadedCase loaded;
   loaded.def = CaseReader(source_name, origin).read(root);
   // The state a `sample.from` case starts from is part of the case: its hash
@@ -388,7 +402,7 @@ LoadedCase parse_case(std::string_view toml_text, const std::string& source_name
   return loaded;
 }
 
-LoadedCase load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+std::string read_case_text(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
@@ -398,7 +412,11 @@ LoadedCase load_case(const std::filesystem::path& file, const std::vector<std::s
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw InputError(name, "cannot read the case file (read error)");
-  return parse_case(text.str(), name, overrides);
+  return text.str();
+}
+
+LoadedCase load_case(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+  return parse_case(read_case_text(file), file.string(), overrides);
 }
 
 }  // namespace cemcd::cli
