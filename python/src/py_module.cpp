@@ -47,6 +47,20 @@ std::string override_path(std::string key) {
   return out;
 }
 
+// "stage.1.gamma_max" -> "stage[1].gamma_max": toml++'s path spelling (at_path).
+std::string table_path(const std::string& key) {
+  std::string out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const bool index = !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+    out += index ? "[" + part + "]" : (out.empty() ? "" : ".") + part;
+    if (dot == std::string::npos) return out;
+    start = dot + 1;
+  }
+}
+
 std::vector<double> column(const pb::object& values, const char* name) {
   if (values.is_none()) return {};
   try {
@@ -204,13 +218,13 @@ check() and when a Simulation is made from it.)")
       .def(
           "get",
           [](const CaseBuilder& c, const std::string& key) -> pb::object {
-            const toml::node_view<const toml::node> node = c.table().at_path(override_path(key));
+            const toml::node_view<const toml::node> node = c.table().at_path(table_path(override_path(key)));
             return node ? cemcd::py::to_python(*node.node()) : pb::none();
           },
           "key"_a, "The value given for a key (None if the case does not give it: then its default applies).")
       .def("__getitem__",
            [](const CaseBuilder& c, const std::string& key) -> pb::object {
-             const toml::node_view<const toml::node> node = c.table().at_path(override_path(key));
+             const toml::node_view<const toml::node> node = c.table().at_path(table_path(override_path(key)));
              if (!node) throw pb::key_error(key);
              return cemcd::py::to_python(*node.node());
            })
