@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # The main command: installs what is needed and builds (scripts/setup.sh), then
 # runs the small-scale studies of the paper (Figs. 8-19 and a convergence
-# study; 40-60 min on 2 cores, measured: README) into results/small/, with the figures and
-# results/small/report.md. Resumable: run it again after an interruption.
-# Usage: scripts/run_main.sh [extra run_studies.py options, e.g. --jobs 4]
+# study) through the Snakemake workflow (workflow/Snakefile, 2 runs at once)
+# into results/small/, with the figures and results/small/report.md.
+# Resumable: run it again after an interruption (finished runs are kept,
+# unfinished ones continue from their checkpoint).
+# Usage: scripts/run_main.sh [extra run_studies.py options, e.g. --jobs 4, or -- SNAKEMAKE OPTIONS]
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
