@@ -6,8 +6,8 @@ the last row it wrote (gamma, p*, q*, void ratio, kappa, band thickness), so
 that a multi-day study can be followed without reading its logs.
 
 The runs are judged against the case files in OUT/cases (those the last
-invocation wrote and its runs use), by the runner's own judgement
-(run_state.py), so that what it says is what the runner will do.
+invocation wrote and its runs use), by their outputs and stamps
+(run_state.py); `run_studies.py --dry-run` says what Snakemake will make.
 """
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import run_state
+import study_lock
 
 # Columns of the last series row shown for a run in progress (series.csv names).
 # The series reaches the file at each checkpoint (cli/streamed_file.hpp), so the last row can lag the
@@ -27,18 +28,17 @@ import run_state
 ROW_COLUMNS = ("gamma", "p_star", "q_star", "void_ratio", "kappa", "band_thickness_d")
 PROGRESS_PREFIX = "cemcd: stage "  # cemcd's progress line (cli/progress.cpp); shown without its "cemcd: "
 LOG_TAIL_BYTES = 16384  # the progress lines are ~150 bytes: the last one is in here
-# run_studies.py holds an exclusive flock on OUT/LOCK_NAME while it runs, with its pid in it.
-LOCK_NAME = ".run_studies.lock"
+# The workflow's main process holds an exclusive flock on OUT/LOCK_NAME while it runs, with its pid in it.
+LOCK_NAME = study_lock.LOCK_NAME
 CEMCD_LOCK_NAME = ".cemcd.lock"  # `cemcd run` holds DIR/.cemcd.lock likewise (standalone/cli/dir_lock.hpp)
 
 
 STATES = {
     "done": "finished, of the case and sources it has now",
-    "summary only": ("a committed summary.json without its series.csv (a clone): the runner runs it again, "
-                     "unless --keep-summaries"),
-    "stale": "results of another case or sample: the runner runs it again",
+    "summary only": "a committed summary.json without its series.csv (a clone): the workflow makes it again",
+    "stale": "results of another case or sample: the workflow makes it again",
     "running": "a cemcd process is running it (holding its folder's lock, or with its case in its command line)",
-    "stopped": "stopped with a checkpoint: the runner continues it (--resume)",
+    "stopped": "stopped with a checkpoint: the workflow continues it (--resume)",
     "not started": "",
 }
 
@@ -110,7 +110,7 @@ def lock_holder(lock: Path) -> int | None:
 
 
 def runner_pid(out: Path) -> int | None:
-    """The pid of the run_studies.py running into OUT (holding its lock), None if there is none."""
+    """The pid of the workflow (snakemake) running into OUT (holding its lock), None if there is none."""
     return lock_holder(Path(out) / LOCK_NAME)
 
 
@@ -158,19 +158,18 @@ def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, 
     cpu_live = running_cpu_s(case, d)
     if cpu_live is None:
         results = run_state.results(out, deps, name, fp_cache)
-        if results in (run_state.DONE, run_state.ADOPTABLE):
-            return RunStatus(name, "done", "" if results == run_state.DONE else "from before fingerprints",
-                             cpu_s=timings.get(name, {}).get("cpu_s"))
+        if results == run_state.DONE:
+            return RunStatus(name, "done", cpu_s=timings.get(name, {}).get("cpu_s"))
         if results == run_state.SUMMARY_ONLY:
             return RunStatus(name, "summary only")
         if results == run_state.UNSTAMPED:
-            return RunStatus(name, "summary only", "without its fingerprint: run again even with --keep-summaries")
+            return RunStatus(name, "summary only", "without its fingerprint")
         if results == run_state.STALE:
             return RunStatus(name, "stale")
     checkpoint = run_state.checkpoint(out, deps, name, fp_cache)
     if cpu_live is None and checkpoint == run_state.NO_CHECKPOINT:
         return RunStatus(name, "not started")
-    prev = timings.get("_partial", {}).get(name, {}).get("cpu_s", 0.0)
+    prev = timings.get("_partial", {}).get(name, {}).get("cpu_s", 0.0) + _partial_cpu_s(d)
     st = RunStatus(name, "running" if cpu_live is not None else "stopped",
                    progress=last_progress_line(out / "logs" / f"{name}.log"),
                    cpu_s=prev + (cpu_live or 0.0),
@@ -180,6 +179,14 @@ def run_status(out: Path, deps: dict[str, list[str]], name: str, timings: dict, 
     elif cpu_live is None:
         st.note = "continues from its checkpoint"
     return st
+
+
+def _partial_cpu_s(run_dir: Path) -> float:
+    """CPU time of the stopped invocations of an unfinished run (run_one.py's study.timing.json), s."""
+    try:
+        return float(json.loads((run_dir / "study.timing.json").read_text()).get("partial", {}).get("cpu_s", 0.0))
+    except (OSError, ValueError, AttributeError):
+        return 0.0
 
 
 def study_status(out: Path, names: list[str], deps: dict[str, list[str]]) -> list[RunStatus]:
@@ -204,7 +211,7 @@ def format_status(rows: list[RunStatus], runner: int | None = None) -> str:
     for r in rows:
         by_state.setdefault(r.state, []).append(r)
     lines = [f"{len(rows)} runs: " + ", ".join(f"{len(by_state[s])} {s}" for s in STATES if s in by_state),
-             "- runner: " + ("none" if runner is None else f"run_studies.py pid {runner} is running into this folder")]
+             "- runner: " + ("none" if runner is None else f"snakemake pid {runner} is running into this folder")]
     for s in ("done", "summary only", "stale"):
         if s in by_state:
             lines.append(f"- {s} ({STATES[s]}): " + ", ".join(r.name for r in by_state[s]))

@@ -36,6 +36,7 @@ def make_study(tmp_path):
     d = out / "runs" / "stopped"
     (d / "checkpoint.bin").write_bytes(b"x")
     (d / "study.started").write_text(fp["stopped"] + "\n")
+    (d / "study.timing.json").write_text(json.dumps({"partial": {"wall_s": 20.0, "cpu_s": 10.0}}) + "\n")
     (d / "series.csv.tmp").write_text(HEADER + "10,1.0,shear,0.1,0.02,0.007,0.5,0.9,20.5\n"
                                       "20,2.0,shear,0.2,0.021,0.0075,0.49,0.88,21.5\n30,3.0,sh")  # being written
     (out / "logs" / "stopped.log").write_text(
@@ -71,14 +72,14 @@ def test_each_state_and_the_values_of_a_run_in_progress(tmp_path):
     assert rows["done"].cpu_s == 4.5
     s = rows["stopped"]
     assert s.progress == "stage 2/2 shear: step 20, gamma = 0.2/2.5, t = 2 s, 310 sweeps"
-    assert s.cpu_s == 123.4
+    assert s.cpu_s == 133.4  # the old runner's 123.4 s and run_one.py's 10 s
     # the last complete row, not the one being written
     assert s.last_row == {"gamma": 0.2, "p_star": 0.021, "q_star": 0.0075, "void_ratio": 0.49, "kappa": 0.88,
                           "band_thickness_d": 21.5}
     assert 0.0 <= rows["running"].cpu_s < 30.0
     assert text.startswith("6 runs: 1 done, 1 summary only, 1 stale, 1 running, 1 stopped, 1 not started\n")
     assert "| stopped | stopped (continues from its checkpoint) | stage 2/2 shear: step 20" in text
-    assert "| 123 | 0.2 | 0.021 | 0.0075 | 0.49 | 0.88 | 21.5 |" in text
+    assert "| 133 | 0.2 | 0.021 | 0.0075 | 0.49 | 0.88 | 21.5 |" in text
 
 
 def test_a_checkpoint_of_another_case_is_flagged(tmp_path):
@@ -94,7 +95,7 @@ def test_the_files_that_continue_a_stopped_run(tmp_path):
     out, names, deps = make_study(tmp_path)
     d = out / "runs" / "stopped"
     got = {n: run_state.resume_files(out, deps, n, {}) for n in names}
-    assert got["stopped"] == [d / "checkpoint.bin", d / "series.csv.tmp", d / "study.started"]
+    assert got["stopped"] == [d / "checkpoint.bin", d / "series.csv.tmp", d / "study.timing.json"]
     assert all(not v for n, v in got.items() if n != "stopped")  # nothing to continue
     (d / "profile.csv.tmp").write_text("y,u\n")
     assert d / "profile.csv.tmp" in run_state.resume_files(out, deps, "stopped", {})
@@ -119,7 +120,7 @@ HOLD = ("import fcntl, os, sys, time\n"
         "f.write(f'{os.getpid()}\\n'); f.flush(); print('locked', flush=True); time.sleep(60)\n")
 
 
-def test_a_second_runner_into_the_same_folder_stops_at_once(tmp_path):
+def test_a_second_workflow_into_the_same_folder_writes_nothing(tmp_path):
     out = tmp_path / "study"
     out.mkdir()
     assert status.runner_pid(out) is None
@@ -132,11 +133,11 @@ def test_a_second_runner_into_the_same_folder_stops_at_once(tmp_path):
                             "small", "--out", str(out), "--only", "k0", "--cemcd", "/bin/true"],
                            capture_output=True, text=True)
         assert p.returncode == 1
-        assert f"another run_studies.py (pid {holder.pid}) is running into {out.resolve()}" in p.stderr
+        assert f"pid {holder.pid} runs into {out.resolve()}" in p.stderr
         assert not (out / "cases").exists()  # nothing written
         s = subprocess.run(["/usr/bin/python3", str(ROOT / "scripts" / "studies" / "run_studies.py"), "--scale",
                             "small", "--out", str(out), "--status"], capture_output=True, text=True)
-        assert f"- runner: run_studies.py pid {holder.pid} is running into this folder" in s.stdout
+        assert f"- runner: snakemake pid {holder.pid} is running into this folder" in s.stdout
     finally:
         holder.kill()
         holder.wait()
