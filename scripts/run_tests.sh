@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Sets everything up and runs every test: GoogleTest through ctest, the Python
-# tests, then the YADE tests (tests/yade/run_all.sh: the Debian 13 chroot with
+# tests (the module cemcd, the study workflow on a tiny study), the Slurm
+# study test (tests/slurm/run.sh: a single-node Slurm cluster on this
+# machine, or a loud note why it cannot run one), then the YADE tests (tests/yade/run_all.sh: the Debian 13 chroot with
 # packaged YADE 2025.2.0 is set up idempotently, the plugin built, layout
 # guard, plugin checks and the three cross-checks). Exit status non-zero if
 # anything fails.
@@ -12,8 +14,13 @@ t0=$(date +%s)
 "$here/scripts/setup.sh" "$build"
 export OMP_WAIT_POLICY=PASSIVE
 ctest --test-dir "$build" --output-on-failure -j"$(nproc)"
+tp=$(date +%s)
 /usr/bin/python3 -m pytest -q "$here/tests/python" "$here/reference"
+ts=$(date +%s)
+echo "run_tests: Python tests passed ($(( ts - tp )) s)"
+bash "$here/tests/slurm/run.sh"
 t1=$(date +%s)
+echo "run_tests: Slurm study test done ($(( t1 - ts )) s)"
 echo "run_tests: standalone tests passed ($(( t1 - t0 )) s)"
 
 if [ -n "${CEMCD_SKIP_YADE:-}" ]; then

@@ -86,7 +86,8 @@ def run(cemcd: Path, out: Path, name: str) -> int:
     with open(out / "logs" / f"{name}.log", "a") as log:
         while True:
             args = [str(cemcd), "run", str(case), "--out", str(d)] + (["--resume"] if resume else [])
-            log.write(f"\n=== {time.strftime('%Y-%m-%d %H:%M:%S')} {' '.join(args)}\n")
+            job = f" (Slurm job {os.environ['SLURM_JOB_ID']})" if "SLURM_JOB_ID" in os.environ else ""
+            log.write(f"\n=== {time.strftime('%Y-%m-%d %H:%M:%S')}{job} {' '.join(args)}\n")
             log.flush()
             rc, wall, cpu = Child(args, log).wait()
             partial = {"wall_s": round(partial["wall_s"] + wall, 2), "cpu_s": round(partial["cpu_s"] + cpu, 2)}

@@ -39,7 +39,9 @@ PROFILES = ROOT / "workflow" / "profiles"
 
 def snakemake_command(a, out: Path, extra: list[str]) -> list[str]:
     """The snakemake command line of these options."""
-    cmd = ["snakemake", "--snakefile", str(SNAKEFILE), "--profile", str(PROFILES / ("slurm" if a.slurm else "local"))]
+    out.mkdir(parents=True, exist_ok=True)
+    cmd = ["snakemake", "--snakefile", str(SNAKEFILE), "--profile", str(PROFILES / ("slurm" if a.slurm else "local")),
+           "--directory", str(out)]
     if not a.slurm:
         cmd += ["--cores", str(a.jobs)]
     config = [f"scale={a.scale}", f"out={out}", f"cemcd={a.cemcd.resolve()}"]

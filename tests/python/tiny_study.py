@@ -56,32 +56,39 @@ step_fraction = 0.002
 """
 
 RUNS = [("src", "samples", []), ("k0_a", "k0", ["src"]), ("shear_b", "yield", ["src"]), ("shear_c", "yield", ["src"])]
+# A run of some seconds (a shear to gamma 0.4, a checkpoint every 20 steps): the one the Slurm test re-queues.
+LONG = ("shear_long", "steady", ["src"])
 
 
 def case_text(name: str, sigma: float) -> str:
     if name == "src":
         return SAMPLE.format(sigma=sigma)
     shear = SHEAR.format(sigma=sigma) if name.startswith("shear") else ""
+    if name == LONG[0]:
+        return TEST.format(sigma=sigma, shear=shear.replace("gamma_max = 0.02", "gamma_max = 0.4")).replace(
+            "checkpoint_every = 50", "checkpoint_every = 20")
     return TEST.format(sigma=sigma, shear=shear)
 
 
-def write_study(out: Path, sigma: dict | None = None) -> Path:
-    """The study folder (cases with sigma* sigma[name], default 0.01 for src and 0.05 for the tests)."""
+def write_study(out: Path, sigma: dict | None = None, long: bool = False) -> Path:
+    """The study folder (cases with sigma* sigma[name], default 0.01 for src and 0.05 for the tests; with
+    long, the LONG run too)."""
     sigma = sigma or {}
+    runs = RUNS + [LONG] if long else RUNS
     (out / "cases").mkdir(parents=True, exist_ok=True)
-    for name, _, _ in RUNS:
+    for name, _, _ in runs:
         text = case_text(name, sigma.get(name, 0.01 if name == "src" else 0.05))
         path = out / "cases" / f"{name}.toml"
         if not path.exists() or path.read_text() != text:
             path.write_text(text)
-    manifest = {"scale": "tiny", "runs": [{"name": n, "study": s, "deps": d, "meta": {}} for n, s, d in RUNS]}
+    manifest = {"scale": "tiny", "runs": [{"name": n, "study": s, "deps": d, "meta": {}} for n, s, d in runs]}
     (out / "study.json").write_text(json.dumps(manifest, indent=1) + "\n")
     return out
 
 
 def snakemake(out: Path, profile: str = "local", extra=(), timeout: float = 600, env=None):
     """Runs the workflow on the tiny study; returns the CompletedProcess."""
-    cmd = ["snakemake", "--snakefile", str(SNAKEFILE), "--profile", str(PROFILES / profile),
+    cmd = ["snakemake", "--snakefile", str(SNAKEFILE), "--profile", str(PROFILES / profile), "--directory", str(out),
            "--config", f"out={out}", f"cemcd={CEMCD}", "scale=tiny", "write_cases=false", "report=false",
            *extra]
     if profile == "local":
