@@ -21,7 +21,7 @@ import numpy as np
 
 def fingerprint(out: Path, deps: dict[str, list[str]], name: str, cache: dict[str, str]) -> str:
     """sha256 of a run's case text (OUT/cases/NAME.toml) and of its sources' fingerprints: what its results
-    depend on (run_studies.py stamps it into runs/NAME/study.fingerprint when the run finishes)."""
+    depend on (run_one.py stamps it into runs/NAME/study.fingerprint when the run finishes)."""
     if name not in cache:
         h = hashlib.sha256((Path(out) / "cases" / f"{name}.toml").read_bytes())
         for d in deps.get(name, []):
