@@ -25,3 +25,18 @@ from .run_folder import RunFolder, read_run  # noqa: F401
 
 __all__ = ["Case", "InputError", "Simulation", "RunFolder", "help_text", "keys", "read_run", "run_case",
            "__version__"]
+
+
+def bonds(self) -> dict:
+    """The intact cemented bonds (a copy of those contacts of state()): id_i, id_j (case ids; -1 bottom,
+    -2 top wall), anchor (0: the zone is fixed to i, 1: to j), point_b, ref_a (k x 2, m: the bond's material
+    point of the other body in its frame, and where it was in the anchor's frame: the bond breaks once it is
+    more than Omega from there), gap0 (m), creep_t (m), creep_r (rad), impulse (k x 3: N s/m, N s/m, N s)."""
+    c = self.state()["contacts"]
+    keep = c["bonded"] == 1
+    return {k: c[k][keep] for k in ("id_i", "id_j", "anchor", "point_b", "ref_a", "gap0", "creep_t", "creep_r",
+                                    "impulse")}
+
+
+Simulation.bonds = bonds
+del bonds

@@ -71,6 +71,8 @@ def test_arrays_are_read_only_views_valid_after_steps():
     bonded = c["bonded"] == 1
     assert bonded.sum() == sim.observe()["n_bonded"] > 0
     assert set(c["id_i"][bonded]) <= set(st["disks"]["id"])
+    b = sim.bonds()
+    assert len(b["id_i"]) == bonded.sum() and b["ref_a"].shape == (bonded.sum(), 2)
     ct = sim.contacts()
     assert ct["n"].shape == (len(ct["fn"]), 2)
     assert np.allclose(np.hypot(ct["n"][:, 0], ct["n"][:, 1]), 1.0)
