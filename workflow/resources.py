@@ -2,8 +2,8 @@
 its time limit (runtime, minutes) and memory (mem_mb, MB); one CPU each
 (cemcd runs one thread: solver.threads = 1).
 
-The numbers are the longest CPU time measured per kind (OUT/timings.json,
-session 44: small scale 372 s for a steady shear; paper scale 71,338 s for a
+The numbers are the longest CPU time measured per kind (OUT/timings.json:
+small scale 372 s for a steady shear; paper scale 71,338 s for a
 steady shear, 5,128 s for a yield test, 581 s for a sample) with a margin of
 about 2, and memory well above cemcd's (~10 MB at 1,024 disks, ~60 MB at
 10,000). A job that runs out of time is stopped by Slurm (SIGTERM: cemcd

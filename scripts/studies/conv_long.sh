@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# A longer convergence study of the steady shears' dt and tol (session 9), beside the `conv` study of
+# A longer convergence study of the steady shears' dt and tol , beside the `conv` study of
 # run_studies.py (400 disks to gamma 0.3, 3 seeds, where the cemented sample is still collapsing):
 # the same 400-disk samples and confinement at sigma* = 0.02, sheared to gamma 2.0, 5 seeds, the steady
 # measures over gamma >= 1.2 (scripts/studies/conv_long.py). About 40 min of CPU for the 20 base runs.
 #   scripts/studies/conv_long.sh [OUT] [CEMCD]     (defaults: /tmp/conv-long, build/standalone/cemcd)
 #   CONV_LONG_SETTINGS="0.004:1e-05 0.002:1e-05 0.001:1e-05 0.002:3e-06" CONV_LONG_SEEDS="1 2 3 4 5"
-#   CONV_LONG_RUPTURE=displacement|plastic   (default: the conv case's contact.rupture, "plastic" since session 10;
-#                                             session 9's runs were "displacement", the only measure then)
+#   CONV_LONG_RUPTURE=displacement|plastic   (default: the conv case's contact.rupture, "plastic";
+#                                             the committed runs were "displacement")
 # then: /usr/bin/python3 scripts/studies/conv_long.py results/conv-long/runs.csv LABEL=OUT
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"

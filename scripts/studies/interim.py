@@ -41,7 +41,7 @@ KAPPA_COLUMNS = {"kappa", "band_kappa"}  # undefined for a cohesionless run (mod
 
 
 def without_kappa(columns: list[str], rows: list[list[float]]) -> list[list[float]]:
-    """rows with their kappa columns set to nan (written empty, as SPEC writes an undefined quantity)."""
+    """rows with their kappa columns set to nan (written empty, as cemcd writes an undefined quantity)."""
     drop = [i for i, k in enumerate(columns) if k in KAPPA_COLUMNS]
     return [[float("nan") if i in drop else x for i, x in enumerate(r)] for r in rows]
 

@@ -221,7 +221,7 @@ def data_fig16(st: Study):
 
 
 def steady_rupture_pairs(st: Study) -> list[tuple[str, str]]:
-    """(run with the SPEC's rupture measure, the steady shear of the same sigma* with the studies' measure):
+    """(run with the paper's rupture measure, the steady shear of the same sigma* with the studies' measure):
     the pairs of the comparison; the second may not be done yet."""
     out = []
     for v in st.names("steady_rupture"):
@@ -574,7 +574,7 @@ def fig16(st, figdir, ref=None):
     axs[0].legend(fontsize=7)
     axs[1].plot([r[2] for r in cem], [r[14] for r in cem], "o-", label="here: from the band's shear rate")
     axs[1].plot([0.02, 0.4], [6e-4, 1.6e-4], "r^", label="paper (= 0.01 <d> / H by its v_wall rule)")
-    axs[1].axhline(1e-3, color="grey", ls=":", lw=0.8, label="quasi-static bound 1e-3 (SPEC)")
+    axs[1].axhline(1e-3, color="grey", ls=":", lw=0.8, label="quasi-static bound 1e-3")
     axs[1].set_xlabel("sigma*")
     axs[1].set_ylabel("inertia number I")
     axs[1].set_yscale("log")

@@ -452,7 +452,7 @@ def section_fig13_18(st, R, L):
 
 
 def section_steady_rupture(st, R, L):
-    """The steady shear with the SPEC's rupture measure beside the studies' (only where the scale has one)."""
+    """The steady shear with the paper's rupture measure beside the studies' (only where the scale has one)."""
     pairs = plots.steady_rupture_pairs(st)
     if not pairs:
         return
@@ -462,9 +462,9 @@ def section_steady_rupture(st, R, L):
     if lost:
         L.append(f"- no curve of {', '.join(lost)}: its series.csv is not in this checkout.")
     own = _rupture_of(st, "steady")
-    L.append("- the paper's rule (`displacement`, the SPEC's) counts towards Omega every motion of a bonded pair, the "
-             "NLGS creep of a sticking bond included; `plastic` counts only the steps at a threshold (README, \"The "
-             "studies\"; converged in dt and tol at 400 disks: results/conv-long/). This study's steady shears use "
+    L.append("- the paper's rule (`displacement`) counts towards Omega every motion of a bonded pair, the "
+             "NLGS creep of a sticking bond included; `plastic` counts only the steps at a threshold (docs/studies.md; "
+             "converged in dt and tol at 400 disks: results/conv-long/). This study's steady shears use "
              f"`{own}`; the variant beside them is not among Figs. 13-18.")
     L.append("")
     L.append("| run | rupture | gamma | first peak q* | steady q* | steady q*/p* | e end | kappa end | band kappa | "
@@ -696,10 +696,10 @@ def write_report(out) -> Path:
          f"- bond rupture measure (contact.rupture): cemented steady shears {_rupture_of(st, 'steady')}, convergence "
          f"study of the steady shears {_rupture_of(st, 'conv')}; K0, yield and Fig. 19 tests "
          f"{_rupture_of(st, 'yield')} (plastic: only the motion in steps at a threshold counts towards Omega; "
-         "README, \"The studies\").",
+         "docs/studies.md).",
          f"- the cohesionless steady shears' [solver]: {_coh_steady_solver(st)} (the NLGS starts each step from that "
          "fraction of the last step's impulses; at 1 their statically indeterminate horizontal stress grows with "
-         "the strain: README, \"a partial warm start\").",
+         "the strain: docs/solver.md, warm_start).",
          "- the tests start from the sample densified at sigma* = 0.01 (`[sample] from`), as in the paper."]
     missing = [n for n in st.runs if not st.done(n)]
     if missing:

@@ -93,7 +93,7 @@ class Study:
     def stale(self, name: str) -> bool:
         """Results of another case or sample: the fingerprint stamped when the run finished differs from its
         case's now (a case changed and the run not yet re-run). git holds the stamps beside the summaries, so a
-        clone tells them too; a run without a stamp (none is committed without one since session 11) is taken
+        clone tells them too; a run without a stamp (none is committed without one) is taken
         as it is."""
         stamp = self.out / "runs" / name / "study.fingerprint"
         if not stamp.exists() or not (self.out / "cases" / f"{name}.toml").exists():

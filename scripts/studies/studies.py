@@ -23,7 +23,7 @@ STRESS_SCALE, DENSITY, D_MEAN = 3000.0, 2600.0, 0.01  # the defaults of cemcd (P
 # collapses (e 0.65 -> 0.40 at 1e-4, stays at 0.67 at 1e-5) and a cohesionless one shows a spurious
 # shear strength (q*/p* 0.33 at 1e-4, 0.25 at 1e-5, 0.26 for YADE's soft DEM). See results/small_tol1e-4.
 CONSTRUCTION_SOLVER = {"tol": 1e-3, "tol_max": 1e-1, "max_iter": 300}
-# The tests follow the NLGS drift (solver.extrapolate, README "Solver settings"): measured on the
+# The tests follow the NLGS drift (solver.extrapolate, docs/solver.md): measured on the
 # 1,024-disk shear at sigma* = 0.02, 342 sweeps per step against 1,373 and 5 steps at the sweep cap against
 # 142, the velocities of a step as close to a 100,000-sweep solution as the plain NLGS's.
 TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000, "extrapolate": 200.0}
@@ -35,7 +35,7 @@ TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000, "extrapolate": 20
 # 0.387). At 1,024 disks (gamma 0.25-0.5) 0.9 gives sxx/syy 1.05 and q*/p* 0.278 against 1.92 and 0.396, the
 # volume measures unchanged (e 0.239 / 0.237); q*/p* 0.278 is also the soft-DEM (YADE) value's range (0.26,
 # above). The cemented shears build little (paper scale, sigma* 0.15: sxx/syy 1.02 -> 1.15 by gamma 2; 1,024
-# disks at 0.3: 0.96 at w 0.9 against 0.99), so they keep 1 (README, "a partial warm start").
+# disks at 0.3: 0.96 at w 0.9 against 0.99), so they keep 1 (docs/solver.md, warm_start).
 COH_STEADY_SOLVER = {**TEST_SOLVER, "warm_start": 0.9}
 
 # The cohesionless reference material: no cement (h = sigma_a = 0), no rolling
@@ -50,7 +50,7 @@ COHESIONLESS_LAWS = {t: {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0} for t in ("const
 # within 0.5 % of the next halving; see the conv_yield study. Paper scale, sigma* 0: 0.0487 / 0.0613 / 0.0632
 # (within 3 %; its first 4 steps stop at the sweep cap at either dt).
 YIELD_STEP_FRACTION = 0.0005
-# The convergence study (README "The studies"): 400 disks at sigma* = 0.02 sheared to gamma 0.3, one setting at a
+# The convergence study (docs/studies.md): 400 disks at sigma* = 0.02 sheared to gamma 0.3, one setting at a
 # time against the studies' own (base: shear step fraction, tol): dt doubled and halved, tol tightened and loosened.
 CONV = {"n": 400, "sigma": 0.02, "gamma_max": 0.3, "base": [0.002, 1e-5],
         "settings": [[0.004, 1e-5], [0.002, 1e-5], [0.001, 1e-5], [0.002, 3e-6], [0.002, 1e-4]],
@@ -63,13 +63,13 @@ CONV_YIELD = {"n": 400, "sigma": 0.02, "gamma_max": 0.01, "base": [YIELD_STEP_FR
               "seeds": [1, 2, 3]}
 
 # The cemented steady shears (and their convergence study, "conv") count only a bond's motion at a threshold
-# towards its rupture (contact.rupture = "plastic", README "The studies", session 10): with the SPEC's
+# towards its rupture (contact.rupture = "plastic", docs/studies.md): with the paper's
 # displacement measure the NLGS creep of sticking bonds (what tol leaves each step, ~tol x dt per unit of
 # strain) breaks bonds, and their bonded fraction and e at gamma 1.2-2 moved with dt and tol beyond the
 # seed scatter (results/conv-long/: kappa 0.50 / 0.63 / 0.71 at step_fraction 0.004 / 0.002 / 0.001, 0.78
 # at tol 1e-6). With "plastic" (same runs) kappa is 0.77 / 0.80 at 0.002 / 0.001 and tol 1e-5, as the
 # displacement measure's at tol 1e-6; both measures agree in the converged model, where a sticking bond does
-# not move. The yield and Fig. 19 tests keep the SPEC's measure at their smaller dt (conv_yield study).
+# not move. The yield and Fig. 19 tests keep the paper's measure at their smaller dt (conv_yield study).
 STEADY_CONTACT = {"rupture": "plastic"}  # protocol v1's (PROTOCOLS below)
 
 # How the samples and the steady shears are made. A study folder records the protocol it was made with
@@ -108,7 +108,7 @@ PROTOCOLS = {
         # The paper runs the aggregation "until their velocity finally vanishes": to its own criterion (ke_ratio
         # 1e-3); max_time is only a bound against a run that never settles.
         "aggregate_max_time": 5000.0,
-        "steady_rupture": "displacement",   # the paper's rule (SPEC 1: every motion counts towards Omega)
+        "steady_rupture": "displacement",   # the paper's rule (docs/model.md: every motion counts towards Omega)
         "variant_rupture": "plastic",       # ... and the studies' plastic measure beside it at every sigma*
         "variant_sigma": "steady_sigma",
         "steady_every_step_to_gamma": 0.01,  # the rigid peak of a steady shear comes within ~1e-4 of eps_q
@@ -180,17 +180,17 @@ SCALES = {
         # A shear to gamma 2.5 takes ~90,000 steps at ~0.15 s: a checkpoint every 2,000 (~5 min, 2.3 MB) loses
         # little to a stop (the default 20,000 would lose up to an hour).
         "steady_checkpoint_every": 2000,
-        # The cemented steady shears at these sigma* also with the SPEC's rupture measure ("displacement"):
-        # the one at 0.02 ran with it to gamma 2.5 before the studies' shears took "plastic" (session 10).
+        # The cemented steady shears at these sigma* also with the paper's rupture measure ("displacement"):
+        # the one at 0.02 ran with it to gamma 2.5 before the studies' shears took "plastic".
         "steady_spec_rupture_sigma": [0.02],
         "surface": {0.1: [-0.1, 0.0, 0.1, 0.3], 1.0: [-0.1, 0.0, 0.3, 1.0]},
         # As the small scale. The convergence study (results/small/report.md) finds that dt = 0.004 and
         # 0.001 <d> / v_wall move peak q* and the void ratio by more than the seed scatter of 3 seeds at 0.002
         # (the scatter of the band thickness and of q*/p* covers them); 0.002 is the middle of the three.
         # Sheared further (gamma 2.0, 5 seeds: scripts/studies/conv_long.sh, results/conv-long/), the bonded
-        # fraction was not converged at 0.002 and tol 1e-5 with the SPEC's rupture measure (biased low; README,
-        # "The studies", session 9); the steady shears now use STEADY_CONTACT (session 10). The paper-scale
-        # steady shear at sigma* = 0.02 (results/paper-study/) ran with the SPEC's measure.
+        # fraction was not converged at 0.002 and tol 1e-5 with the paper's rupture measure (biased low; docs/studies.md);
+        # the steady shears now use STEADY_CONTACT. The paper-scale
+        # steady shear at sigma* = 0.02 (results/paper-study/) ran with the paper's measure.
         "shear_step_fraction": 0.002,
         "yield_step_fraction": YIELD_STEP_FRACTION,
         "conv": CONV,
@@ -308,7 +308,7 @@ def _yield_case(src: str, sigma: float, P: dict, sf: float, n: int) -> dict:
     series row every step: q* rises to its peak within a few steps (small scale: gamma 3e-4 to 5e-4 at
     sigma* = -0.05 and 0) and is softening by gamma 1.5e-3, so the default row every 0.005 of gamma misses
     the peak (it read q* = 0.0068 at sigma* = 0, where the peak is 0.044), and under tension the pulling
-    wall runs away after it (README, "The studies")."""
+    wall runs away after it (docs/studies.md)."""
     stages = [_test_confine(sigma, P), _shear(sigma, P["yield_gamma_max"], sf, n)]
     return _from_case(src, "cem", stages, TEST_SOLVER, rows_every_step=True)
 
@@ -328,7 +328,7 @@ def params(scale: str, protocol: str | None = None) -> dict:
 
 
 def _rupture_contact(rupture: str) -> dict | None:
-    """The [contact] table of a cemented shear with this rupture measure (none: the SPEC's displacement)."""
+    """The [contact] table of a cemented shear with this rupture measure (none: the paper's displacement)."""
     return None if rupture == "displacement" else {"rupture": rupture}
 
 
@@ -379,7 +379,7 @@ def build_runs(scale: str, protocol: str | None = None) -> list[Run]:
                         {"material": "cem", "sigma_star": s, "densify_sigma": 0.01}))
 
     # (d) steady state: confine + long shear; the cohesionless reference too. The cemented ones with the
-    # protocol's rupture measure (v1: STEADY_CONTACT, plastic; the paper's: displacement, the SPEC's).
+    # protocol's rupture measure (v1: STEADY_CONTACT, plastic; the paper's: displacement).
     def steady_case(mat: str, s: float, rupture: str | None) -> dict:
         stages = [_test_confine(s, P), _shear(s, P["steady_gamma_max"], sf, n)]
         solver = COH_STEADY_SOLVER if mat == "coh" else TEST_SOLVER

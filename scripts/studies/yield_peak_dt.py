@@ -1,4 +1,4 @@
-"""Where the yield tests' peak q* depends on dt (session 11): the small study's conv_yield samples (400
+"""Where the yield tests' peak q* depends on dt : the small study's conv_yield samples (400
 disks, sigma* = 0.02) confined and sheared to gamma = 5e-4 with every step converged (max_iter 30,000), at
 step fractions 0.001 down to 0.0000625, with variants (NLGS tol, Gauss-Seidel order). Writes OUT/runs.csv:
 per run the peak (largest q*, the summary's yield point), q* at the first row, and q* at eps_q = 1e-4 and

@@ -1,4 +1,4 @@
-"""Sample construction with the cemcd plugin in YADE (paper Sec. III A 1; SPEC 2):
+"""Sample construction with the cemcd plugin in YADE (paper Sec. III A 1; docs/model.md, "The protocol"):
 the standalone program's generated sample (same n, seed: same disks), then the
 core's stages "aggregate" (no gravity, construction law, bonds form, until the
 kinetic energy has vanished) and "densify" (top wall under sigma* h sigma_a,

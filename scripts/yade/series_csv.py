@@ -1,10 +1,10 @@
 """series.csv as the standalone program writes it, for the YADE scripts (the
 plugin's simple_shear.py and the soft-DEM soft_dem_shear.py): the column order
-of SPEC section 4, one cell format, one writer. No YADE import: plain Python."""
+of the standalone program's series.csv (README, "What a run writes"), one cell format, one writer. No YADE import: plain Python."""
 import math
 import os
 
-# The columns of the standalone program's series.csv (SPEC section 4), in order.
+# The columns of the standalone program's series.csv (README, "What a run writes"), in order.
 SERIES_COLUMNS = ['step', 'time', 'stage', 'gamma', 'p_star', 'q_star', 'sxx', 'syy', 'sxy', 'eps_p', 'eps_q',
                   'void_ratio', 'y_wall', 'x_wall', 'n_contacts', 'n_bonded', 'kappa', 'iterations']
 

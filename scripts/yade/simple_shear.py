@@ -1,4 +1,4 @@
-"""Simple-shear test with the cemcd plugin in YADE (paper Sec. III A 2; SPEC 2):
+"""Simple-shear test with the cemcd plugin in YADE (paper Sec. III A 2; docs/model.md, "The protocol"):
 the core's stages "confine" (every contact within delta_c gets the initial
 law, the top wall under sigma*, until equilibrium) and "shear" (the top wall
 moves at v_wall = rate sqrt(sigma_ref/rho) under sigma*, disks touching a wall

@@ -80,7 +80,7 @@ struct CaseDef {
   // Scale of p*, q* and sigma*, Pa. Default: h * sigma_a of the paper's
   // initial law (ProtocolLaws{}: 0.1 * 30 kPa = 3 kPa) whatever the case's own
   // laws, so a cohesionless case is normalised like the cemented ones
-  // (SPEC 3). 0: p*, q* are undefined (written empty; not allowed with
+  // (docs/model.md, "Measurements"). 0: p*, q* are undefined (written empty; not allowed with
   // protocol stages).
   double stress_scale_pa = ProtocolLaws{}.stress_scale;
   std::vector<StageDef> stages;

@@ -183,7 +183,7 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
        }});
   add({"contact", "rupture", T::String, "-", rupture_name(kinetics.rupture), false, any_value(),
        {"displacement", "plastic"}, {},
-       "what breaks a bond: displacement: its point's motion out of Omega (SPEC); plastic: only the motion "
+       "what breaks a bond: displacement: its point's motion out of Omega (the paper's rule); plastic: only the motion "
        "in steps at a threshold (opening, sliding, rolling), not a sticking bond's NLGS creep",
        [](CaseDef& c, std::size_t, const KeyValue& v) {
          c.world.kinetics.rupture = text(v) == "plastic" ? BondRupture::Plastic : BondRupture::Displacement;

@@ -17,7 +17,7 @@ const char* const kContactsHeader = "i,j,nx,ny,fn,ft,m,bonded,gap";
 const char* const kSeriesHeader =
     "step,time,stage,gamma,p_star,q_star,sxx,syy,sxy,eps_p,eps_q,void_ratio,y_wall,x_wall,"
     "n_contacts,n_bonded,kappa,iterations,"
-    // extra columns (not in SPEC 4):
+    // extra columns (after the fixed ones):
     "syx,residual_qm,residual_max,converged,kinetic_energy,coordination,bonds_formed,bonds_broken,"
     "sigma_star,v_wall,wall_force_y,inertia_number,band_thickness_d,band_void_ratio,band_kappa";
 

@@ -1,4 +1,4 @@
-// The files a run writes into its output folder (SPEC 4): bodies.csv,
+// The files a run writes into its output folder (README, "What a run writes"): bodies.csv,
 // contacts.csv, series.csv, summary.json (and case_resolved.toml, the case as
 // run; profile.csv, checkpoint.bin and vtk/ are written by profile_output,
 // checkpoint and vtk_output). Numbers are printed in the shortest form that
@@ -42,7 +42,7 @@ class AtomicFile {
   bool finished_ = false, committed_ = false;
 };
 
-// The header lines (SPEC 4; series.csv adds its extra columns after SPEC's:
+// The header lines (series.csv adds its extra columns after the fixed ones:
 // syx, residual_qm, residual_max, converged, kinetic_energy (J/m),
 // coordination, bonds_formed, bonds_broken, sigma_star (imposed wall stress /
 // scale, while stress-controlled), v_wall (m/s), wall_force_y (N/m, force of

@@ -70,7 +70,7 @@ struct ShearEnd {
 std::string shear_stage_record(const World& world, const StageEnd& end, const CaseDef& def,
                                const StageProgress& progress, const ShearEnd& shear);
 
-// The equilibrium figures of densify / confine (SPEC 2: the criterion), as
+// The equilibrium figures of densify / confine (docs/model.md, "The protocol": the criterion), as
 // cemcd::advance_stage tests them.
 struct Equilibrium {
   double rms_speed_ratio = 0.0;   // mass-weighted rms speed of the free disks / v_ref

@@ -1,4 +1,4 @@
-// `cemcd run` on valid cases: the four files of SPEC 4 with their exact
+// `cemcd run` on valid cases: the four files a run writes (README) with their exact
 // header lines, row counts, finite numbers, wall ids, normals from i to j;
 // determinism; --set changing the result.
 #include <gtest/gtest.h>
@@ -60,7 +60,7 @@ TEST(cli_outputs, StackWritesTheFourFiles) {
   TempDir tmp;
   const auto out = tmp / "out";
   run_ok(case_path("stack.toml"), out, tmp.path());
-  // The four files of SPEC 4, the case as run, and (added, SPEC 4 allows more
+  // The four files of a run, the case as run, and (added, the format allows more
   // files) the last checkpoint and the VTK frames; no temporary left.
   EXPECT_EQ(entries(out), (std::vector<std::string>{"bodies.csv", "case_resolved.toml", "checkpoint.bin",
                                                     "contacts.csv", "series.csv", "summary.json", "vtk"}));
@@ -110,7 +110,7 @@ TEST(cli_outputs, StackWritesTheFourFiles) {
   EXPECT_NEAR(fn_with[-1] - fn_with[1], weight, 1e-3 * weight);  // disk 0
   EXPECT_NEAR(fn_with[1] - fn_with[-2], weight, 1e-3 * weight);  // disk 1
 
-  // series.csv: the SPEC columns first, in order; a row per step; all defined.
+  // series.csv: the fixed columns first, in order; a row per step; all defined.
   std::vector<std::string> header;
   const auto series = read_csv(out / "series.csv", &header);
   ASSERT_GE(header.size(), kSeriesSpecColumns.size());

@@ -52,7 +52,7 @@ def test_cases_are_valid_toml_with_known_structure(scale, protocol, tmp_path):
                 assert case[t] == {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0}
         # The rupture measure: the protocol's for the cemented steady shears and their convergence study (v1:
         # plastic, converged in dt and tol, results/conv-long/; the paper's: displacement, no key), its variant
-        # beside them, the SPEC's (no key) for every other run.
+        # beside them, the paper's (no key) for every other run.
         if r.study == "conv" or (r.study == "steady" and r.meta.get("material") == "cem"):
             rupture = Q["steady_rupture"]
         elif r.study == "steady_rupture":
@@ -486,7 +486,7 @@ def test_a_redraw_without_series_keeps_the_curves_the_figures_had(tmp_path):
 
 
 def test_the_spec_rupture_measure_beside_the_steady_shear(tmp_path):
-    # Paper scale: the steady shear at sigma* 0.02 also with the SPEC's measure, in its own figure and table,
+    # Paper scale: the steady shear at sigma* 0.02 also with the paper's measure, in its own figure and table,
     # not among the steady shears (Figs. 13-18 and their verdicts are of the studies' measure only).
     _fake_study(tmp_path, "paper")
     figdir = plots.make_all(tmp_path)

@@ -143,7 +143,7 @@ public:
 		((Real,wallVx,0.0,,"horizontal velocity of the top wall, m/s"))
 		((Real,topWallMass,NaN,,"mass of the stress-controlled top wall, kg/m; NaN: rho*width*<d> (one layer of disks)"))
 		((std::string,bondCreation,"touching",,"'never', 'touching' (contacts within delta_c when the World is built, or on bondClosePairs(), are bonded) or 'always' (also every new contact within delta_c)"))
-		((std::string,bondRupture,"displacement",,"what breaks a bond: 'displacement' (its point's motion out of Omega, SPEC) or 'plastic' (only the motion in steps at a threshold: a sticking bond's NLGS creep does not count; the standalone key contact.rupture)"))
+		((std::string,bondRupture,"displacement",,"what breaks a bond: 'displacement' (its point's motion out of Omega, the paper's rule; docs/model.md) or 'plastic' (only the motion in steps at a threshold: a sticking bond's NLGS creep does not count; the standalone key contact.rupture)"))
 		((std::string,lawSet,"single",,"which laws of the CemcdMat apply: 'single' (the initial parameters h, sigma_a, mu_s, mu_r for bonded and unbonded contacts; f_a only on bonds), 'construction' (h, sigma_a, mu_s, construction_mu_r for all contacts), 'test' (initial law on bonds, residual law on the others)"))
 		((Vector3r,gravity,Vector3r::Zero(),,"gravity, m/s^2 (x and y used)"))
 		((Real,tol,cemcd::SolverSettings{}.tol,,"NLGS tolerance: quadratic mean of impulse changes / mean impulse"))

@@ -1,4 +1,4 @@
-// Analysis of a shear test (SPEC section 3): the displacement profile by
+// Analysis of a shear test (docs/model.md, "Measurements"): the displacement profile by
 // layers, the shear band from it, the yield point and the plastic strain
 // increment at yield, the steady state. Pure functions on plain data.
 #pragma once

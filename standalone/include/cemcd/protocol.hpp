@@ -1,4 +1,4 @@
-// The paper's protocol as stages (SPEC section 2): aggregation and
+// The paper's protocol as stages (docs/model.md, "The protocol"): aggregation and
 // densification build a sample; confinement and shear test it. A stage is
 // begun once, then advanced one time step at a time until it reports done;
 // its progress is plain data (a checkpoint saves it with the world).

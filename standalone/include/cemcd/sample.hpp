@@ -1,4 +1,4 @@
-// Sample generation (paper Sec. III A 1; SPEC section 2, step 1).
+// Sample generation (paper Sec. III A 1; docs/model.md, "The protocol").
 #pragma once
 
 #include <cstdint>

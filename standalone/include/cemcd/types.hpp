@@ -55,13 +55,13 @@ enum class BondCreation : std::uint8_t {
 };
 
 // Bond kinetics (paper Sec. II B 3, Fig. 6), both relative to l.
-// What moves a bonded point towards the edge of Omega (SPEC section 1).
-// Displacement: all of its motion in the anchor's frame (SPEC). Plastic: only
+// What moves a bonded point towards the edge of Omega (docs/model.md, "Bonds").
+// Displacement: all of its motion in the anchor's frame (the paper's rule). Plastic: only
 // the steps in which the bond sat at a threshold (opening at f_a, sliding,
 // rolling); a step in which it stuck moves the zone with it, so the NLGS
 // residual (creep) of a rigid bond cannot break it. In the converged model a
 // sticking bond does not move, so both agree; with a finite tolerance they
-// differ (README, "The studies": the steady shears' dt and tol dependence).
+// differ (docs/studies.md: the steady shears' dt and tol dependence).
 // With Plastic no tangential or rolling creep is steered back (the gap's is).
 enum class BondRupture : std::uint8_t {
   Displacement,
@@ -110,7 +110,7 @@ struct SolverSettings {
   // Why < 1: the contact forces of a hyperstatic rigid packing are not
   // unique; a full warm start carries any self-stress (a part of the forces
   // the load does not need) from step to step, and in a shear of fixed
-  // x-period it was measured to grow (README, "a partial warm start"). A fraction w
+  // x-period it was measured to grow (docs/solver.md, warm_start). A fraction w
   // lets it decay as w^steps while the solve restores the forces the step
   // needs. 1: the full warm start (Box2D's, the default). Dimensionless, in [0, 1].
   double warm_start = 1.0;
