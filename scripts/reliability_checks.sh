@@ -18,7 +18,7 @@ t0=$(date +%s)
 
 CXX=clang++ CC=clang cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only" -DCEMCD_SANITIZE=ON -DCEMCD_FUZZ=ON \
-  -DCEMCD_BUILD_BENCH=OFF >/dev/null
+  -DCEMCD_BUILD_BENCH=OFF -DCEMCD_BUILD_PYTHON=OFF >/dev/null
 cmake --build "$build" -j"$(nproc)" 2>&1 | grep -E "error|warning" || true
 for f in standalone/cemcd tests/test_cli tests/fuzz/fuzz_case_file tests/fuzz/fuzz_checkpoint; do
   test -x "$build/$f" || { echo "reliability: sanitizer build failed ($f missing)" >&2; exit 1; }
