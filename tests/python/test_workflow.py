@@ -108,3 +108,23 @@ def test_the_workflow_writes_the_small_studys_cases_and_dry_runs(tmp_path):
     assert all((out / "cases" / f"{n}.toml").exists() for n in made)
     assert not (out / "runs").exists()  # a dry run makes nothing
     assert CASES.exists()
+
+
+def test_a_study_folder_keeps_the_protocol_it_was_made_with(tmp_path):
+    import run_studies  # noqa: E402 (scripts/studies)
+    out = tmp_path / "study"
+    assert run_studies.main(["--scale", "small", "--out", str(out), "--no-run", "--protocol", "paper"]) == 0
+    assert json.loads((out / "study.json").read_text())["protocol"] == "paper"
+    assert run_studies.recorded_protocol(out) == "paper"
+    # Without --protocol the folder's own is kept, and handed to the workflow.
+    assert run_studies.main(["--scale", "small", "--out", str(out), "--no-run"]) == 0
+    assert json.loads((out / "study.json").read_text())["protocol"] == "paper"
+    parser_args = type("A", (), {"slurm": False, "jobs": 1, "scale": "small", "cemcd": CEMCD, "only": None,
+                                 "no_report": False, "dry_run": True, "protocol": "paper"})()
+    assert "protocol=paper" in run_studies.snakemake_command(parser_args, out, [])
+    # A folder made before protocols had names reads as v1; a new folder has none.
+    manifest = json.loads((out / "study.json").read_text())
+    del manifest["protocol"]
+    (out / "study.json").write_text(json.dumps(manifest))
+    assert run_studies.recorded_protocol(out) == "v1"
+    assert run_studies.recorded_protocol(tmp_path / "none") is None
