@@ -22,8 +22,9 @@ for d in "${dirs[@]}"; do
     *) sweeps="${SWEEPS_10000:-250000}" ;;
   esac
   echo "make_references: $(basename "$d") ($sweeps sweeps each, $(date +%T))"
-  "$build/standalone/cemcd" bench --state "$d" --make-reference --method nlgs_proximal \
+  # the folder relative to the repository: reference.json names it so, whatever the checkout's path
+  (cd "$here" && "$build/standalone/cemcd" bench --state "${d#"$here"/}" --make-reference --method nlgs_proximal \
     --set solver.tol=1e-13 --set solver.tol_max=1e-11 --set "solver.max_iter=$sweeps" \
-    --set solver.check_every=1000 --force-reference --record-ratio 1e9 --json >/dev/null
+    --set solver.check_every=1000 --force-reference --record-ratio 1e9 --json >/dev/null)
   /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print('  residual %.2e / %.2e, velocity agreement %.2e, stress agreement %.2e, ok %s' % (d['a']['residual'], d['b']['residual'], d['velocity_agreement'], d['stress_agreement'], d['ok']))" "$d/reference.json"
 done
