@@ -145,6 +145,26 @@ for how in ('file', 'tmp'):
     got = state_now()
     check(got == ref, f'{how}: O.load then 40 steps == 40 uninterrupted steps (bit for bit)')
 
+# 4b. a save whose cemcd state is damaged (one hex digit changed) is refused by O.load with a RuntimeError
+# naming why, never rebuilt from the bodies behind the user's back
+O.saveTmp('after_load_checks')
+plain = os.path.join(OUT, 'mid_stage.xml')
+O.save(plain)
+text = open(plain).read()
+at = text.find('cemcd-yade-')
+k = next(i for i in range(at + 100, len(text)) if text[i] in '0123456789abcdef')
+damaged = os.path.join(OUT, 'mid_stage_damaged.xml')
+open(damaged, 'w').write(text[:k] + ('1' if text[k] == '0' else '0') + text[k + 1:])
+try:
+    O.load(damaged)
+    refused = None
+except Exception as e:  # YADE hands the engine's std::runtime_error over as a RuntimeError
+    refused = f'{type(e).__name__}: {e}'
+print(f'  [damaged save] {refused}')
+check(at >= 0 and refused is not None and 'refused' in refused and 'CRC' in refused,
+      'O.load refuses a save whose cemcd state has one changed hex digit, naming why')
+O.loadTmp('after_load_checks')
+
 # 5. the stage runs to its criterion; generateSample is the core's
 last = cy.run_stage(cd, 'densify', sigmaStar=0.5, maxTime=20.0)
 print(f'  [densify] done after {cd.stageSteps} steps, timed out: {cd.stageTimedOut}, p* = {last["p_star"]:.4g}, '

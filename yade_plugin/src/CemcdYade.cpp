@@ -622,17 +622,12 @@ void CemcdEngine::postLoad(CemcdEngine&)
 	try {
 		snap = cemcd::yade_bridge::decode(worldBlob);
 	} catch (const std::exception& e) {
-		// Not fatal: the World is rebuilt from the bodies at the next step;
-		// bonds, contact impulses and the stage in progress are lost.
+		// Refused, not rebuilt: a World rebuilt from the bodies would lose the
+		// bonds and the stage and go on as if nothing had happened.
 		worldBlob.clear();
-		loadWarning = std::string(e.what()) + "; the World will be rebuilt from the bodies (bonds per bondCreation, "
-		                                      "contact history and stage lost)";
-		std::cerr << "CemcdEngine: WARNING: " << loadWarning << std::endl;
-		impl_->world.reset();
-		impl_->mat.reset();
-		impl_->stage_active = false;
-		stage               = "";
-		return;
+		throw std::runtime_error(std::string("CemcdEngine: the saved cemcd state is refused: ") + e.what()
+		                         + "; the simulation was not loaded (load an undamaged save, or build the "
+		                           "scene again)");
 	}
 	worldBlob.clear();
 	loadWarning.clear();

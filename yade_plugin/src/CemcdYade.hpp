@@ -177,7 +177,7 @@ public:
 		((Real,stageGamma,0.0,Attr::readonly,"shear strain of the present stage so far: (x shift of the top wall since the stage start) / wall height"))
 		((int,iterations,0,Attr::readonly,"NLGS sweeps of the last step"))
 		((bool,converged,true,Attr::readonly,"the last step's NLGS converged"))
-		((std::string,loadWarning,"",Attr::readonly,"why the last O.load could not restore the World (then rebuilt from the bodies), '' if it did"))
+		((std::string,loadWarning,"",Attr::readonly,"always '': a save whose cemcd state does not decode is refused by O.load (RuntimeError naming why); kept so that saves holding it still load"))
 		((std::string,worldBlob,"",Attr::hidden,"the World's state while saving (empty otherwise)")),
 		/*ctor*/,
 		/*py*/
