@@ -23,9 +23,9 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
-#include "binary_io.hpp"
 #include "case_def.hpp"
 #include "cemcd/accuracy.hpp"
+#include "cemcd/byte_codec.hpp"
 #include "cemcd/measure.hpp"
 #include "cemcd/solver_settings.hpp"
 #include "cemcd/world.hpp"

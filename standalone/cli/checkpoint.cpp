@@ -6,16 +6,18 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <optional>
 #include <sstream>
 #include <system_error>
-#include <type_traits>
 
 #include <fmt/format.h>
 
-#include "binary_io.hpp"
 #include "cemcd/crc64.hpp"
-#include "cemcd/solver_settings.hpp"
+#include "cemcd/state_codec.hpp"
+
+// In ShearSample's namespace, where the field archive looks for it.
+namespace cemcd {
+template <class A> void fields(A& a, ShearSample& s) { a(s.gamma); a(s.eps_p); a(s.eps_q); a(s.p_star); a(s.q_star); }
+}  // namespace cemcd
 
 namespace cemcd::cli {
 namespace fs = std::filesystem;
@@ -29,87 +31,19 @@ constexpr std::uint32_t kByteOrder = 0x01020304u;
 constexpr std::size_t kHeaderBytes = sizeof kMagic + 4 + 4 + 8 + 8;
 constexpr std::size_t kCrcBytes = 8;
 
-// Every saved struct is listed field by field below, once, for writing and
-// reading alike. The sizes guard against a field added to a core struct and
-// forgotten here: when one fails, add the field to its fields() and bump
-// kCheckpointVersion.
+}  // namespace
+
+// The run's bookkeeping, field by field (the world's state is the core's:
+// cemcd/state_codec.hpp). The sizes guard against a field added to a struct
+// and forgotten here: when one fails, add the field to its fields() and bump
+// kCheckpointVersion. Outside the anonymous namespace: the field archive
+// finds them by argument-dependent lookup, which skips it.
 #if defined(__x86_64__) || defined(__aarch64__)
-static_assert(sizeof(Vec2) == 16);
-static_assert(sizeof(Wall) == 48);
-static_assert(sizeof(ContactLaw) == 32);
-static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 104);
-static_assert(sizeof(SolverBody) == 56);
-static_assert(sizeof(ExternalLoad) == 32);
-static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
-static_assert(sizeof(Contact) == 64);
-static_assert(sizeof(Counters) == 64);
-static_assert(sizeof(StageProgress) == 144);
-static_assert(sizeof(ProtocolState) == 16);
 static_assert(sizeof(ShearSample) == 40);
-static_assert(sizeof(BondBreak) == 32);
 static_assert(sizeof(BreakTally) == 8 * kBreakCauses);
 static_assert(sizeof(ShearBreak) == 8);
 #endif
 
-template <class T> struct is_vector : std::false_type {};
-template <class T> struct is_vector<std::vector<T>> : std::true_type {};
-template <class T> struct is_optional : std::false_type {};
-template <class T> struct is_optional<std::optional<T>> : std::true_type {};
-
-// --- the fields of each saved struct ---
-template <class A> void fields(A& a, Vec2& v) { a(v.x); a(v.y); }
-template <class A> void fields(A& a, Wall& w) {
-  a(w.present); a(w.y); a(w.x_shift); a(w.mode); a(w.sigma); a(w.mass);
-}
-template <class A> void fields(A& a, ContactLaw& l) { a(l.h); a(l.sigma_a); a(l.mu_s); a(l.mu_r); }
-template <class A> void fields(A& a, BondKinetics& k) {
-  a(k.delta_c); a(k.omega); a(k.creation);
-  if (a.version() >= 7) a(k.rupture);  // versions 4-6: displacement
-}
-// The solver's settings, in the table's order (cemcd/solver_settings.hpp:
-// each entry names the version that first holds it; older versions read
-// as the default).
-template <class A> void fields(A& a, SolverSettings& s) {
-  for (const SolverSettingSpec& spec : solver_setting_specs()) {
-    if (a.version() < spec.since) continue;
-    switch (spec.type) {
-      case SolverSettingSpec::Type::Number: a(s.*spec.number); break;
-      case SolverSettingSpec::Type::Integer: a(s.*spec.integer); break;
-      case SolverSettingSpec::Type::Method: a(s.method); break;
-    }
-  }
-}
-template <class A> void fields(A& a, SolverBody& b) {
-  a(b.vx); a(b.vy); a(b.w); a(b.imx); a(b.imy); a(b.iI); a(b.r);
-}
-template <class A> void fields(A& a, ExternalLoad& l) { a(l.body); a(l.fx); a(l.fy); a(l.torque); }
-template <class A> void fields(A& a, Disks& d) {
-  a(d.id); a(d.x); a(d.y); a(d.theta); a(d.r); a(d.flags); a(d.solver); a(d.loads);
-}
-template <class A> void fields(A& a, Contact& c) {
-  a(c.i); a(c.j); a(c.shift); a(c.bonded); a(c.anchor); a(c.gap0); a(c.impulse); a(c.point_b); a(c.ref_a);
-  a(c.creep_t); a(c.creep_r);
-}
-template <class A> void fields(A& a, Counters& c) {
-  a(c.step); a(c.time); a(c.drift); a(c.rebuilds); a(c.bonds_formed); a(c.bonds_broken);
-  a(c.unconverged_steps); a(c.next_reorder);
-}
-template <class A> void fields(A& a, BondBreak& b) { a(b.x); a(b.y); a(b.nx); a(b.ny); a(b.cause); }
-template <class A> void fields(A& a, WorldState& s) {
-  a(s.gravity); a(s.density); a(s.periodic); a(s.width); a(s.bottom); a(s.top); a(s.bonded_law);
-  a(s.unbonded_law); a(s.kinetics); a(s.solver); a(s.disks); a(s.contacts); a(s.counters);
-  if (a.version() >= 10) a(s.last_breaks);  // versions 4-9: none
-}
-template <class A> void fields(A& a, StageProgress& p) {
-  a(p.kind); a(p.steps); a(p.time0); a(p.dt); a(p.sigma_wall); a(p.v_ref); a(p.ke0); a(p.calm_steps);
-  a(p.done); a(p.timed_out); a(p.height0); a(p.x_shift0); a(p.v_wall); a(p.attached); a(p.x_start);
-  a(p.y_start);
-}
-template <class A> void fields(A& a, ProtocolState& p) {
-  a(p.test_started); a(p.creep_saved); a(p.creep_correction);
-}
-template <class A> void fields(A& a, ShearSample& s) { a(s.gamma); a(s.eps_p); a(s.eps_q); a(s.p_star); a(s.q_star); }
 template <class A> void fields(A& a, StepTally& t) {
   a(t.steps); a(t.unconverged_steps); a(t.max_iterations); a(t.sum_iterations);
 }
@@ -130,96 +64,6 @@ template <class A> void fields(A& a, RunBook& b) {
   }
 }
 
-class Saver {
- public:
-  template <class T>
-  void operator()(const T& v) {
-    if constexpr (std::is_same_v<T, bool>) {
-      w_.put_bool(v);
-    } else if constexpr (std::is_enum_v<T>) {
-      w_.put(static_cast<std::underlying_type_t<T>>(v));
-    } else if constexpr (std::is_arithmetic_v<T>) {
-      w_.put(v);
-    } else if constexpr (std::is_array_v<T>) {
-      for (const auto& e : v) (*this)(e);
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      w_.put_string(v);
-    } else if constexpr (is_optional<T>::value) {
-      w_.put_bool(v.has_value());
-      if (v) (*this)(*v);
-    } else if constexpr (is_vector<T>::value) {
-      using E = typename T::value_type;
-      if constexpr (std::is_arithmetic_v<E> && !std::is_same_v<E, bool>) {
-        w_.put_numbers(v);
-      } else {
-        w_.put<std::uint64_t>(v.size());
-        for (const E& e : v) (*this)(e);
-      }
-    } else {
-      fields(*this, const_cast<T&>(v));  // fields() only reads through a Saver
-    }
-  }
-  explicit Saver(std::uint32_t version) : version_(version) {}
-  ByteWriter& writer() { return w_; }
-  std::uint32_t version() const { return version_; }
-
- private:
-  ByteWriter w_;
-  std::uint32_t version_;
-};
-
-class Loader {
- public:
-  Loader(ByteReader& r, std::uint32_t version) : r_(r), version_(version) {}
-  std::uint32_t version() const { return version_; }
-  template <class T>
-  void operator()(T& v) {
-    if constexpr (std::is_same_v<T, bool>) {
-      v = r_.get_bool();
-    } else if constexpr (std::is_enum_v<T>) {
-      v = static_cast<T>(r_.get<std::underlying_type_t<T>>());
-    } else if constexpr (std::is_arithmetic_v<T>) {
-      v = r_.get<T>();
-    } else if constexpr (std::is_array_v<T>) {
-      for (auto& e : v) (*this)(e);
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      v = r_.get_string();
-    } else if constexpr (is_optional<T>::value) {
-      if (r_.get_bool()) {
-        v.emplace();
-        (*this)(*v);
-      } else {
-        v.reset();
-      }
-    } else if constexpr (is_vector<T>::value) {
-      using E = typename T::value_type;
-      if constexpr (std::is_arithmetic_v<E> && !std::is_same_v<E, bool>) {
-        v = r_.get_numbers<E>();
-      } else {
-        v.assign(r_.count(1), E{});
-        for (E& e : v) (*this)(e);
-      }
-    } else {
-      fields(*this, v);
-    }
-  }
-
- private:
-  ByteReader& r_;
-  std::uint32_t version_;
-};
-
-}  // namespace
-
-std::uint32_t oldest_version_for(const SolverSettings& solver) {
-  // Version 7 holds every setting up to warm_start's; a later setting at its
-  // default needs no newer version.
-  std::uint32_t version = kVersionWithoutWarmStart;
-  for (const SolverSettingSpec& spec : solver_setting_specs())
-    if (spec.since > version && !solver_setting_is_default(solver, spec)) version = spec.since;
-  return version;
-}
-
 std::uint64_t case_hash(const std::string& text) {
   std::uint64_t h = 14695981039346656037ull;
   for (unsigned char c : text) {
@@ -230,15 +74,14 @@ std::uint64_t case_hash(const std::string& text) {
 }
 
 std::uint32_t oldest_version_for(const WorldState& world, const RunBook& book) {
-  const bool breaks = !world.last_breaks.empty() || book.stage_breaks.total() != 0 || !book.shear_breaks.empty() ||
-                      !book.shear_start_fabric.empty();
-  return breaks ? kCheckpointVersion : oldest_version_for(world.solver);
+  const bool breaks = book.stage_breaks.total() != 0 || !book.shear_breaks.empty() || !book.shear_start_fabric.empty();
+  return breaks ? kCheckpointVersion : oldest_state_version(world);
 }
 
 std::string encode_checkpoint(std::uint64_t hash, const WorldState& world, const RunBook& book) {
   // The oldest version that holds the state (checkpoint.hpp: kVersionWithoutWarmStart).
   const std::uint32_t version = oldest_version_for(world, book);
-  Saver payload(version);
+  FieldWriter payload(version);
   payload(world);
   payload(book);
   ByteWriter out;
@@ -310,7 +153,7 @@ Checkpoint decode_checkpoint(const std::string& bytes) {
         std::memcmp(bytes.data() + kHeaderBytes + size, kTrailer, sizeof kTrailer) != 0)
       throw CheckpointError("the checkpoint is truncated or has trailing bytes");
     ByteReader body(bytes, kHeaderBytes, kHeaderBytes + size);
-    Loader load(body, version);
+    FieldReader load(body, version);
     load(c.world);
     load(c.book);
     if (!body.at_end()) throw CheckpointError("the checkpoint holds more than its format (damaged?)");

@@ -4,14 +4,11 @@
 // (RunBook), with a hash of the resolved case it belongs to.
 //
 // Format (version kCheckpointVersion below, little-endian, no padding bytes;
-// see checkpoint.cpp; version 4: the 64-byte Contact, without opened;
-// version 5: SolverSettings::extrapolate; version 6: SolverSettings::threads;
-// version 7: BondKinetics::rupture; version 8: SolverSettings::warm_start;
-// version 9: SolverSettings::method and the settings of the other methods;
-// version 10: WorldState::last_breaks and the RunBook's ruptures by cause
-// and shear start fabric):
+// versions 4-10 of the state codec, cemcd/state_codec.hpp; version 10 also
+// adds the RunBook's ruptures by cause and shear start fabric):
 //   "CEMCDCK2"  u32 version  u32 0x01020304 (byte order)  u64 case hash
-//   u64 payload bytes, payload: WorldState then RunBook, field by field
+//   u64 payload bytes, payload: WorldState (the core's codec) then RunBook,
+//   field by field
 //   (a vector: u64 count then its elements; a string: u64 length then bytes)
 //   "CKPT.END"  u64 CRC-64/XZ of every byte before it (crc64.hpp)
 // The CRC is checked before anything else is read: a damaged or truncated
@@ -30,26 +27,27 @@
 #include <string>
 
 #include "cemcd/state.hpp"
+#include "cemcd/state_codec.hpp"
 #include "run_book.hpp"
 
 namespace cemcd::cli {
 
-inline constexpr std::uint32_t kCheckpointVersion = 10;
+// The checkpoint's format version is the state codec's (cemcd/state_codec.hpp:
+// what each version adds), which also says what the RunBook holds.
+inline constexpr std::uint32_t kCheckpointVersion = kStateVersion;
 // Versions 4 (no solver.extrapolate; read as 0), 5 (no solver.threads;
 // read as 1), 6 (no contact.rupture; read as displacement) and 7 (no
 // solver.warm_start; read as 1) are still read.
-inline constexpr std::uint32_t kOldestReadable = 4;
-// A state with solver.warm_start = 1 is written as version 7: the bytes
-// cemcd wrote before version 8, so that a sample remade now has the hash a
-// `sample.from` case and its checkpoints recorded (--resume checks it).
-inline constexpr std::uint32_t kVersionWithoutWarmStart = 7;
+inline constexpr std::uint32_t kOldestReadable = kOldestStateVersion;
+// A state is written in the oldest version that holds it, the bytes of
+// before (state_codec.hpp: kStateVersionWithoutWarmStart).
+inline constexpr std::uint32_t kVersionWithoutWarmStart = kStateVersionWithoutWarmStart;
 // Likewise a state whose method settings are all at their defaults is
 // written as version 8 (or 7): only states that use them need version 9.
 inline constexpr std::uint32_t kVersionWithoutMethod = 8;
 // And a state without bond ruptures recorded (none in the last step, none
 // counted in the book, no shear start fabric) as version 9 or older.
 inline constexpr std::uint32_t kVersionWithoutBreaks = 9;
-std::uint32_t oldest_version_for(const SolverSettings& solver);
 std::uint32_t oldest_version_for(const WorldState& world, const RunBook& book);
 
 struct Checkpoint {

@@ -1,7 +1,7 @@
 // The YADE plugin's saved state (yade_plugin/src/bridge.cpp, no YADE header:
 // built here): it round-trips, and a damaged, truncated or inconsistent save
-// is refused before anything is restored; a save from before the CRC
-// ("cemcd-yade-1:") is still read.
+// is refused before anything is restored; a save of the raw formats 1-2 is
+// refused with one line that says what to do.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -10,10 +10,21 @@
 #include "cemcd/crc64.hpp"
 #include "cemcd/protocol.hpp"
 #include "cemcd/sample.hpp"
+#include "cemcd/state_codec.hpp"
 
 namespace cemcd::test {
 namespace {
 using yade_bridge::EngineSnapshot;
+
+std::string hex(const std::string& bytes) {
+  static const char* digits = "0123456789abcdef";
+  std::string out;
+  for (unsigned char c : bytes) {
+    out.push_back(digits[c >> 4]);
+    out.push_back(digits[c & 15]);
+  }
+  return out;
+}
 
 EngineSnapshot snapshot() {
   SampleDef sd;
@@ -36,13 +47,15 @@ EngineSnapshot snapshot() {
 TEST(cli_yade_state_codec, RoundTripsAndEndsWithItsCrc) {
   const EngineSnapshot s = snapshot();
   const std::string text = yade_bridge::encode(s);
-  EXPECT_EQ(text.rfind("cemcd-yade-2:", 0), 0u);
+  EXPECT_EQ(text.rfind("cemcd-yade-3:", 0), 0u);
   ASSERT_GT(text.size(), 17u);
   EXPECT_EQ(text[text.size() - 17], '~');
   const EngineSnapshot back = yade_bridge::decode(text);
   EXPECT_EQ(yade_bridge::encode(back), text);
   EXPECT_EQ(back.state.contacts.size(), s.state.contacts.size());
   EXPECT_EQ(back.ref_height, 0.05);
+  // The state part is the core's codec, the bytes of a checkpoint's state.
+  EXPECT_NE(text.find(hex(encode_world_state(s.state, kStateVersion))), std::string::npos);
 }
 
 TEST(cli_yade_state_codec, EveryChangedCharacterAndTruncationIsRefused) {
@@ -63,10 +76,19 @@ TEST(cli_yade_state_codec, EveryChangedCharacterAndTruncationIsRefused) {
   EXPECT_THROW(yade_bridge::decode(text + "0"), std::runtime_error);
 }
 
-TEST(cli_yade_state_codec, ASaveFromBeforeTheCrcIsStillRead) {
+TEST(cli_yade_state_codec, ARawSaveOfFormatsOneAndTwoIsRefusedInOneLine) {
   const std::string text = yade_bridge::encode(snapshot());
-  const std::string old = "cemcd-yade-1:" + text.substr(13, text.size() - 13 - 17);
-  EXPECT_EQ(yade_bridge::encode(yade_bridge::decode(old)), text);
+  for (const char* raw : {"cemcd-yade-1:", "cemcd-yade-2:"}) {
+    try {
+      yade_bridge::decode(raw + text.substr(13));
+      FAIL() << "accepted " << raw;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(std::string("format ") + raw[11]), std::string::npos) << what;
+      EXPECT_NE(what.find("rebuild it from its script"), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
 }
 
 TEST(cli_yade_state_codec, AnInconsistentStateWithARightCrcIsRefused) {

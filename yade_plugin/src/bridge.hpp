@@ -31,10 +31,10 @@ struct EngineSnapshot {
   double ref_x_shift = 0.0;  // m: top wall's x shift at the reference
 };
 
-// Hex text of the snapshot ("cemcd-yade-2:" prefix, "~" and its CRC-64 at
-// the end); decode checks the CRC before anything else and throws
-// std::runtime_error on anything it did not write, damaged or truncated
-// (version 1, without a CRC, is still read).
+// Hex text of the snapshot ("cemcd-yade-3:" prefix, the core's state codec,
+// "~" and its CRC-64 at the end); decode checks the CRC before anything else
+// and throws std::runtime_error on anything it did not write, damaged or
+// truncated, and on versions 1-2 (raw struct copies of older plugins).
 std::string encode(const EngineSnapshot& s);
 EngineSnapshot decode(const std::string& text);
 
@@ -56,8 +56,4 @@ struct ContactForces {
   double ti = 0.0, tj = 0.0;  // torques on i and j, N
 };
 ContactForces contact_forces(const ContactView& c, double ri, double rj);
-
-// The sizes the codec was written for: a static_assert in bridge.cpp fails
-// when the core's state structs change, so the codec cannot silently drop a
-// new field.
 }  // namespace cemcd::yade_bridge

@@ -1,5 +1,6 @@
-// Little helpers to write and read plain values into a byte string, field by
-// field (no struct padding ends up in a file), bounds-checked on reading.
+// Plain values into a byte string and back, one by one (no struct padding
+// ends up in the bytes), bounds-checked on reading: the ground of the state
+// codec (state_codec.hpp) and of the benchmark states. Bytes only, no I/O.
 #pragma once
 
 #include <cstdint>
@@ -9,7 +10,7 @@
 #include <type_traits>
 #include <vector>
 
-namespace cemcd::cli {
+namespace cemcd {
 
 // Host byte order is written as is; the header's byte-order tag rejects a
 // file from a machine of the other order.
@@ -89,4 +90,4 @@ class ByteReader {
   std::size_t pos_, end_;
 };
 
-}  // namespace cemcd::cli
+}  // namespace cemcd
