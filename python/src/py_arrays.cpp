@@ -167,7 +167,7 @@ pb::dict state_arrays(const WorldState& state) {
   return out;
 }
 
-pb::dict observation_dict(const cli::Observation& o) {
+pb::dict observation_dict(const Observation& o) {
   pb::dict d;
   d["step"] = o.step;
   d["time"] = o.time_s;

@@ -10,7 +10,7 @@
 
 #include "cemcd/protocol.hpp"
 #include "cemcd/world.hpp"
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 
 namespace cemcd::py {
 namespace pb = pybind11;
@@ -29,7 +29,7 @@ pb::dict contact_arrays(const World& world);
 // "counters", "time", "step".
 pb::dict state_arrays(const WorldState& state);
 
-pb::dict observation_dict(const cli::Observation& o);
+pb::dict observation_dict(const Observation& o);
 pb::dict step_report_dict(const StepReport& r);
 pb::dict stage_progress_dict(const StageProgress& p);
 

@@ -80,7 +80,7 @@ std::optional<double> Simulation::stage_gamma() const {
 void Simulation::after_step() {
   // As cli::StageContext::after_step, without the messages.
   const StepReport& report = world_->last_report();
-  book_.last = cli::last_step_of(*world_);
+  book_.last = last_step_of(*world_);
   ++book_.stage_steps_done;
   ++steps_taken_;
   cli::StepTally& tally = book_.tally;
@@ -137,8 +137,8 @@ bool Simulation::step() {
   return done;
 }
 
-cli::Observation Simulation::observe() const {
-  cli::ObserveRef ref;
+Observation Simulation::observe() const {
+  ObserveRef ref;
   ref.stress_scale_pa = stress_scale_pa();
   ref.d_mean_m = d_mean_m();
   const bool in_protocol_stage = book_.stage_begun && !stages_done() && cli::is_protocol_kind(stage_kind());
@@ -148,7 +148,7 @@ cli::Observation Simulation::observe() const {
   } else {
     ref.y_wall0_m = book_.y_wall0_m;
   }
-  return cli::observe(*world_, ref, book_.last);
+  return cemcd::observe(*world_, ref, book_.last);
 }
 
 double Simulation::stress_scale_pa() const { return loaded_ ? loaded_->def.stress_scale_pa : ProtocolLaws{}.stress_scale; }

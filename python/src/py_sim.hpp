@@ -12,7 +12,7 @@
 
 #include "case_file.hpp"
 #include "cemcd/world.hpp"
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 #include "run_book.hpp"
 
 namespace cemcd::py {
@@ -50,7 +50,7 @@ class Simulation {
 
   // What a series.csv row of the present state holds (the strains from the
   // current protocol stage's start, else from the case start).
-  cli::Observation observe() const;
+  Observation observe() const;
   double stress_scale_pa() const;
   double d_mean_m() const;
 

@@ -14,9 +14,13 @@
 #include "cemcd/crc64.hpp"
 #include "cemcd/state_codec.hpp"
 
-// In ShearSample's namespace, where the field archive looks for it.
+// In the namespace of ShearSample and LastStep, where the field archive looks
+// for them.
 namespace cemcd {
 template <class A> void fields(A& a, ShearSample& s) { a(s.gamma); a(s.eps_p); a(s.eps_q); a(s.p_star); a(s.q_star); }
+template <class A> void fields(A& a, LastStep& l) {
+  a(l.iterations); a(l.residual_qm); a(l.residual_max); a(l.converged); a(l.wall_force_y);
+}
 }  // namespace cemcd
 
 namespace cemcd::cli {
@@ -46,9 +50,6 @@ static_assert(sizeof(ShearBreak) == 8);
 
 template <class A> void fields(A& a, StepTally& t) {
   a(t.steps); a(t.unconverged_steps); a(t.max_iterations); a(t.sum_iterations);
-}
-template <class A> void fields(A& a, LastStep& l) {
-  a(l.iterations); a(l.residual_qm); a(l.residual_max); a(l.converged); a(l.wall_force_y);
 }
 template <class A> void fields(A& a, VtkFrame& f) { a(f.step); a(f.time_s); }
 template <class A> void fields(A& a, BreakTally& t) { a(t.by_cause); }

@@ -17,7 +17,7 @@
 
 #include "cemcd/world.hpp"
 #include "checked_stream.hpp"
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 
 namespace cemcd::cli {
 

@@ -12,7 +12,7 @@
 
 #include "cemcd/analysis.hpp"
 #include "cemcd/protocol.hpp"
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 
 namespace cemcd::cli {
 

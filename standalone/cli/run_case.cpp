@@ -14,7 +14,7 @@
 #include "cemcd/world.hpp"
 #include "checkpoint.hpp"
 #include "dir_lock.hpp"
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 #include "profile_output.hpp"
 #include "stage_context.hpp"
 #include "vtk_output.hpp"

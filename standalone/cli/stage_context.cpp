@@ -7,7 +7,7 @@
 
 #include "cemcd/protocol.hpp"
 #include "checkpoint.hpp"
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 #include "profile_output.hpp"
 #include "vtk_output.hpp"
 
@@ -104,7 +104,7 @@ ObserveRef StageContext::observe_ref() const {
   return ref;
 }
 
-Observation StageContext::observe() const { return cli::observe(world_, observe_ref(), book_.last); }
+Observation StageContext::observe() const { return cemcd::observe(world_, observe_ref(), book_.last); }
 
 void StageContext::record() { record(observe()); }
 

@@ -33,7 +33,7 @@
 #include "case_def.hpp"
 #include "cemcd/analysis.hpp"
 #include "cemcd/world.hpp"
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 #include "run_book.hpp"
 
 namespace cemcd::cli {

@@ -9,6 +9,7 @@
 #include "CemcdYade.hpp"
 #include "bridge.hpp"
 #include "cemcd/measure.hpp"
+#include "cemcd/observe.hpp"
 #include "cemcd/protocol.hpp"
 #include "cemcd/sample.hpp"
 #include "cemcd/world.hpp"
@@ -38,34 +39,40 @@ py::dict CemcdEngine::observe()
 	const bool       staged = m.stage_active;
 	const double     h0     = staged ? m.progress.height0 : m.ref_height;
 	const double     x0     = staged ? m.progress.x_shift0 : m.ref_x_shift;
-	const cemcd::yade_bridge::Row r = cemcd::yade_bridge::observe(*m.world, h0, x0, stressScale, dMean);
-	py::dict         o;
-	o["step"]           = m.world->step_index();
-	o["time"]           = m.world->time();
+	cemcd::ObserveRef ref; // the standalone program's row (cemcd/observe.hpp), empty as NaN
+	if (h0 > 0.0) ref.y_wall0_m = h0;
+	ref.x_shift0_m      = x0;
+	ref.stress_scale_pa = stressScale;
+	ref.d_mean_m        = dMean;
+	const cemcd::Observation r = cemcd::observe(*m.world, ref, cemcd::last_step_of(*m.world));
+	const auto  v = [](const std::optional<double>& x) { return x.value_or(nan()); };
+	py::dict    o;
+	o["step"]           = r.step;
+	o["time"]           = r.time_s;
 	o["stage"]          = staged ? std::string(cemcd::stage_kind_name(m.spec.kind)) : std::string("steps");
-	o["gamma"]          = r.gamma;
-	o["p_star"]         = r.p_star;
-	o["q_star"]         = r.q_star;
-	o["sxx"]            = r.sxx;
-	o["syy"]            = r.syy;
-	o["sxy"]            = r.sxy;
-	o["eps_p"]          = r.eps_p;
-	o["eps_q"]          = r.eps_q;
-	o["void_ratio"]     = r.void_ratio;
-	o["y_wall"]         = r.y_wall;
-	o["x_wall"]         = r.x_wall;
+	o["gamma"]          = v(r.gamma);
+	o["p_star"]         = v(r.p_star);
+	o["q_star"]         = v(r.q_star);
+	o["sxx"]            = v(r.sxx_pa);
+	o["syy"]            = v(r.syy_pa);
+	o["sxy"]            = v(r.sxy_pa);
+	o["eps_p"]          = v(r.eps_p);
+	o["eps_q"]          = v(r.eps_q);
+	o["void_ratio"]     = v(r.void_ratio);
+	o["y_wall"]         = v(r.y_wall_m);
+	o["x_wall"]         = v(r.x_wall_m);
 	o["n_contacts"]     = r.n_contacts;
 	o["n_bonded"]       = r.n_bonded;
-	o["kappa"]          = r.kappa;
-	o["iterations"]     = m.world->last_report().iterations;
-	o["syx"]            = r.syx;
+	o["kappa"]          = v(r.kappa);
+	o["iterations"]     = r.iterations;
+	o["syx"]            = v(r.syx_pa);
 	o["coordination"]   = r.coordination;
-	o["kinetic_energy"] = r.kinetic_energy;
-	o["sigma_star"]     = r.sigma_star;
-	o["v_wall"]         = r.v_wall;
-	o["wall_force_y"]   = r.wall_force_y;
-	o["inertia_number"] = r.inertia_number;
-	o["converged"]      = m.world->last_report().converged;
+	o["kinetic_energy"] = r.kinetic_energy_j_per_m;
+	o["sigma_star"]     = v(r.sigma_star);
+	o["v_wall"]         = v(r.v_wall_m_s);
+	o["wall_force_y"]   = v(r.wall_force_y);
+	o["inertia_number"] = v(r.inertia_number);
+	o["converged"]      = r.converged;
 	const cemcd::WorldState& st = m.world->state();
 	o["bottom_wall_y"]  = st.bottom.present ? st.bottom.y : nan();
 	o["top_wall_y"]     = st.top.present ? st.top.y : nan();

@@ -1,8 +1,6 @@
 #include "bridge.hpp"
 
-#include <cmath>
 #include <cstring>
-#include <limits>
 #include <stdexcept>
 
 #include "cemcd/crc64.hpp"
@@ -17,7 +15,6 @@ namespace {
 constexpr const char* kMagic = "cemcd-yade-3:";
 constexpr std::size_t kCrcText = 17;  // "~" and 16 hex digits
 constexpr std::uint32_t kByteOrder = 0x01020304u;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr const char* kHex = "0123456789abcdef";
 
 // The snapshot's fields after the state codec's version and the byte order.
@@ -108,42 +105,6 @@ EngineSnapshot decode(const std::string& saved) {
     throw std::runtime_error(std::string("cemcd engine state: inconsistent (") + e.what() + ")");
   }
   return s;
-}
-
-Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean) {
-  Row o;
-  o.gamma = o.p_star = o.q_star = o.sxx = o.syy = o.sxy = o.syx = o.eps_p = o.eps_q = o.void_ratio = o.y_wall =
-      o.x_wall = o.kappa = o.sigma_star = o.v_wall = o.wall_force_y = o.inertia_number = kNaN;
-  if (const std::optional<SampleStress> st = sample_stress(world, stress_scale)) {
-    o.sxx = st->sigma.xx;
-    o.syy = st->sigma.yy;
-    o.sxy = st->sigma.xy;
-    o.syx = st->sigma.yx;
-    o.void_ratio = st->void_ratio;
-    o.p_star = st->p_star.value_or(kNaN);
-    o.q_star = st->q_star.value_or(kNaN);
-  }
-  const std::optional<double> y_wall0 = ref_height > 0.0 ? std::optional<double>(ref_height) : std::nullopt;
-  if (const std::optional<TopWallReading> w = read_top_wall(world, ref_x_shift, y_wall0, stress_scale, d_mean)) {
-    o.x_wall = w->x_wall_m;
-    o.v_wall = w->v_wall_m_s;
-    o.wall_force_y = world.top_wall_force_y();
-    o.sigma_star = w->sigma_star.value_or(kNaN);
-    o.inertia_number = w->inertia_number.value_or(kNaN);
-    o.y_wall = w->y_wall_m.value_or(kNaN);
-    if (w->strain) {
-      o.gamma = w->strain->gamma;
-      o.eps_p = w->strain->eps_p;
-      o.eps_q = w->strain->eps_q;
-    }
-  }
-  const ContactCounts counts = count_contacts(world);
-  o.n_contacts = counts.contacts;
-  o.n_bonded = counts.bonded;
-  if (counts.contacts > 0) o.kappa = counts.kappa;
-  o.coordination = counts.coordination;
-  o.kinetic_energy = world.kinetic_energy();
-  return o;
 }
 
 ContactForces contact_forces(const ContactView& c, double ri, double rj) {

@@ -3,8 +3,6 @@
 //  - EngineSnapshot: everything CemcdEngine must keep across O.save/O.load,
 //    encoded as hex text (safe in YADE's XML and binary archives), with a
 //    CRC-64 so that a damaged save is refused, not restored.
-//  - Row: one series.csv row of the standalone program (same columns, same
-//    definitions), computed with the core's measure functions.
 //  - Force vectors of a contact for YADE's force container.
 #pragma once
 
@@ -12,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "cemcd/measure.hpp"
 #include "cemcd/protocol.hpp"
 #include "cemcd/world.hpp"
 
@@ -37,16 +34,6 @@ struct EngineSnapshot {
 // truncated, and on versions 1-2 (raw struct copies of older plugins).
 std::string encode(const EngineSnapshot& s);
 EngineSnapshot decode(const std::string& text);
-
-// One row of series.csv (cemcd::cli observe() semantics; empty = NaN).
-struct Row {
-  double gamma, p_star, q_star, sxx, syy, sxy, syx, eps_p, eps_q, void_ratio, y_wall, x_wall, kappa;
-  int n_contacts = 0, n_bonded = 0;
-  double coordination = 0.0, kinetic_energy = 0.0;
-  double sigma_star, v_wall, wall_force_y, inertia_number;
-};
-// ref_height <= 0: no strain reference (gamma, eps empty).
-Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean);
 
 // Forces of one contact (from World::contacts()) in the plane: on j (fj) and
 // on i (-fj); torques with the core's lever arms (the radii) plus the

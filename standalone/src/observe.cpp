@@ -1,10 +1,10 @@
-#include "observe.hpp"
+#include "cemcd/observe.hpp"
 
 #include <cmath>
 
 #include "cemcd/measure.hpp"
 
-namespace cemcd::cli {
+namespace cemcd {
 
 LastStep last_step_of(const World& world) {
   const StepReport& r = world.last_report();
@@ -72,4 +72,4 @@ void set_band(Observation& o, const World& world, const ObserveRef& ref, double 
     o.inertia_number = inertia_number(*o.v_wall_m_s, thickness_m, ref.d_mean_m, *sigma, world.state().density);
 }
 
-}  // namespace cemcd::cli
+}  // namespace cemcd

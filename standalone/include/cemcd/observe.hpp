@@ -11,7 +11,7 @@
 #include "cemcd/measure.hpp"
 #include "cemcd/world.hpp"
 
-namespace cemcd::cli {
+namespace cemcd {
 
 // The strains, wall height and stress and the inertia number of a row:
 // cemcd/measure.hpp (read_top_wall).
@@ -74,4 +74,4 @@ Observation observe(const World& world, const ObserveRef& ref, const LastStep& l
 void set_band(Observation& o, const World& world, const ObserveRef& ref, double thickness_m, double void_ratio,
               double kappa);
 
-}  // namespace cemcd::cli
+}  // namespace cemcd
