@@ -329,7 +329,7 @@ thickness).)")
       .def_property_readonly("step_index", [](const Simulation& s) { return s.world().step_index(); },
                              "Time steps done since the world was built.")
       .def_property_readonly("n_disks", [](const Simulation& s) { return s.world().n_disks(); })
-      .def_property_readonly("dt", [](const Simulation& s) { return s.world().state().solver.dt; },
+      .def_property_readonly("dt", [](const Simulation& s) { return s.world().state().step.dt; },
                              "The time step in force, s.")
       .def_property_readonly("n_stages", &Simulation::n_stages)
       .def_property_readonly("stage_index", &Simulation::stage_index, "The current stage (n_stages once all are done).")

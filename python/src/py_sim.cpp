@@ -17,7 +17,7 @@ World world_from_start(const cli::CaseDef& def) {
   World world(WorldState(*def.start->world));
   world.set_laws(def.world.bonded_law, def.world.unbonded_law);
   world.set_kinetics(def.world.kinetics);
-  world.set_solver(def.world.solver);
+  world.set_settings(settings_of(def.world));
   world.set_gravity(def.world.gravity);
   return world;
 }

@@ -102,10 +102,10 @@ WorldState load_state(const fs::path& dir) {
 }
 
 // solver.KEY=VALUE overrides through the case file's key registry (same
-// names, same types; the ranges are checked by World::set_solver).
-SolverSettings with_overrides(SolverSettings solver, const std::vector<std::string>& sets) {
+// names, same types; the ranges are checked by World::set_settings).
+Settings with_overrides(const Settings& settings, const std::vector<std::string>& sets) {
   CaseDef c;
-  c.world.solver = solver;
+  set_settings(c.world, settings);
   const KeyRegistry& reg = KeyRegistry::get();
   for (const std::string& text : sets) {
     const auto eq = text.find('=');
@@ -148,7 +148,7 @@ SolverSettings with_overrides(SolverSettings solver, const std::vector<std::stri
     }
     spec->set(c, 0, value);
   }
-  return c.world.solver;
+  return settings_of(c.world);
 }
 
 struct Stress3 {
@@ -166,13 +166,13 @@ double stress_error(const Stress3& s, const Reference& r) {
   return n > 0.0 ? d / n : d;
 }
 
-nlohmann::ordered_json settings_json(const SolverSettings& s) {
+nlohmann::ordered_json settings_json(const Settings& s) {
   nlohmann::ordered_json j;
   for (const SolverSettingSpec& spec : solver_setting_specs()) {
     switch (spec.type) {
-      case SolverSettingSpec::Type::Number: j[spec.key] = s.*spec.number; break;
-      case SolverSettingSpec::Type::Integer: j[spec.key] = s.*spec.integer; break;
-      case SolverSettingSpec::Type::Method: j[spec.key] = method_name(s.method); break;
+      case SolverSettingSpec::Type::Number: j[spec.key] = setting_number(s, spec); break;
+      case SolverSettingSpec::Type::Integer: j[spec.key] = s.solver.*spec.integer; break;
+      case SolverSettingSpec::Type::Method: j[spec.key] = method_name(s.solver.method); break;
     }
   }
   return j;
@@ -188,10 +188,10 @@ struct Measured {
   NaturalMapResidual residual;
 };
 
-Measured measure_step(const WorldState& state, const SolverSettings& solver, const Reference* ref,
+Measured measure_step(const WorldState& state, const Settings& settings, const Reference* ref,
                       double record_ratio, int extra_steps = 0) {
   World w{WorldState(state)};
-  w.set_solver(solver);
+  w.set_settings(settings);
   Measured out;
   double excluded_cpu = 0.0, excluded_wall = 0.0;
   const double cpu0 = cpu_now(), wall0 = wall_now();
@@ -265,13 +265,13 @@ nlohmann::ordered_json report_json(const StepReport& r) {
   return j;
 }
 
-int make_reference(const fs::path& dir, const WorldState& state, const SolverSettings& a,
+int make_reference(const fs::path& dir, const WorldState& state, const Settings& a,
                    const BenchStateOptions& o) {
   // A: the given method and settings from the step's warm start; B: the same
   // from zero impulses, another path to the solution (it is unique for the
   // proximal problem; the rigid one is not, docs/solver.md).
-  SolverSettings b = a;
-  b.warm_start = 0.0;
+  Settings b = a;
+  b.solver.warm_start = 0.0;
   const Measured ra = measure_step(state, a, nullptr, o.record_ratio);
   const Measured rb = measure_step(state, b, nullptr, o.record_ratio);
   const double agree = relative_velocity_error(rb.bodies, ra.bodies);
@@ -343,28 +343,28 @@ int run_bench_state(const BenchStateOptions& o) {
   const fs::path dir = o.state;
   WorldState state = load_state(dir);
   perturb_positions(state, o.perturb);
-  SolverSettings solver = state.solver;
+  Settings settings = settings_of(state);
   if (!o.method.empty()) {
     bool found = false;
     for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs})
       if (o.method == method_name(m)) {
-        solver.method = m;
+        settings.solver.method = m;
         found = true;
       }
     if (!found) throw InputError("--method", "got '" + o.method + "', expected nlgs, nlgs_proximal or newton");
   }
-  solver = with_overrides(solver, o.sets);
-  if (o.make_reference) return make_reference(dir, state, solver, o);
+  settings = with_overrides(settings, o.sets);
+  if (o.make_reference) return make_reference(dir, state, settings, o);
   std::optional<Reference> ref;
   if (fs::exists(dir / "reference.bin")) ref = decode_reference(read_file(dir / "reference.bin"), "reference.bin");
   if (ref && ref->bodies.size() != state.disks.solver.size())
     throw InputError("--state", "reference.bin has another number of bodies than the state");
-  const Measured m = measure_step(state, solver, ref ? &*ref : nullptr, o.record_ratio, o.steps - 1);
+  const Measured m = measure_step(state, settings, ref ? &*ref : nullptr, o.record_ratio, o.steps - 1);
   nlohmann::ordered_json j;
   j["state"] = dir.string();
   j["disks"] = state.disks.size();
   j["contacts"] = m.report.n_constraints;
-  j["settings"] = settings_json(solver);
+  j["settings"] = settings_json(settings);
   j["report"] = report_json(m.report);
   j["cpu_s"] = m.cpu_s;
   j["wall_s"] = m.wall_s;
@@ -388,7 +388,7 @@ int run_bench_state(const BenchStateOptions& o) {
     std::printf("%s\n", j.dump().c_str());
   } else {
     fmt::print("{}: {} disks, {} contacts in the solve, method {}\n", dir.string(), state.disks.size(),
-               m.report.n_constraints, method_name(solver.method));
+               m.report.n_constraints, method_name(settings.solver.method));
     fmt::print("  {} sweeps, {} solves, {} factorizations, {:.4f} s CPU ({:.4f} s wall)\n", m.report.iterations,
                m.report.solves, m.report.factorizations, m.cpu_s, m.wall_s);
     if (ref)

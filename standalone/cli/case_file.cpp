@@ -244,11 +244,11 @@ class CaseReader {
                              "not allowed with [sample]: the sample defines the box (width = grid width, walls "
                              "at y = 0 and at the grid height)");
       // Before any allocation: a sample too large for this machine fails now.
-      check_memory(radius_stats(*def_.sample), def_.world.solver, def_.world.kinetics, "sample.n",
+      check_memory(radius_stats(*def_.sample), def_.world.step, def_.world.kinetics, "sample.n",
                    machine_memory_bytes());
       generate_sample(*def_.sample, def_.world);  // throws InputError naming sample.KEY
     } else if (!def_.world.disks.empty()) {
-      check_memory(radius_stats(def_.world.disks), def_.world.solver, def_.world.kinetics, "disk",
+      check_memory(radius_stats(def_.world.disks), def_.world.step, def_.world.kinetics, "disk",
                    machine_memory_bytes());
     }
     if (def_.world.disks.empty() && !def_.start)
@@ -308,7 +308,7 @@ class CaseReader {
     double dt = 0.0;
     std::string key;
     if (first.kind == "steps") {
-      dt = def_.world.solver.dt;
+      dt = def_.world.step.dt;
       key = "solver.dt";
     } else if (first.spec.dt > 0.0) {
       dt = first.spec.dt;

@@ -35,7 +35,7 @@ std::uint64_t cgroup_limit(const char* path) {
 
 // detect.cpp's detection_margin(): the Verlet margin, or twice the largest
 // pair's creation gap if larger (m).
-double detection_margin(const RadiusStats& r, const SolverSettings& s, const BondKinetics& k) {
+double detection_margin(const RadiusStats& r, const StepSettings& s, const BondKinetics& k) {
   return std::max(s.verlet_margin * 2.0 * r.r_min, 2.0 * k.delta_c * 2.0 * r.r_max);
 }
 
@@ -68,7 +68,7 @@ RadiusStats radius_stats(const std::vector<DiskDef>& disks) {
   return r;
 }
 
-MemoryEstimate estimate_memory(const RadiusStats& r, const SolverSettings& s, const BondKinetics& k) {
+MemoryEstimate estimate_memory(const RadiusStats& r, const StepSettings& s, const BondKinetics& k) {
   MemoryEstimate e;
   if (r.n == 0 || !(r.r2_mean > 0.0)) return e;
   // Disks whose centres lie within the reach 2 <r> + margin of a disk, at the
@@ -89,24 +89,24 @@ std::uint64_t machine_memory_bytes() {
   return bytes == std::numeric_limits<std::uint64_t>::max() ? 0 : bytes;
 }
 
-void check_memory(const RadiusStats& radii, const SolverSettings& solver, const BondKinetics& kinetics,
+void check_memory(const RadiusStats& radii, const StepSettings& step, const BondKinetics& kinetics,
                   const std::string& count_key, std::uint64_t available) {
   if (available == 0) return;
-  const MemoryEstimate e = estimate_memory(radii, solver, kinetics);
+  const MemoryEstimate e = estimate_memory(radii, step, kinetics);
   const auto limit = static_cast<double>(available);
   if (e.bytes <= limit || std::isnan(e.bytes)) return;  // NaN: radii out of range, which the World's check names
   const std::string how = fmt::format("estimate: {:.0f} B per disk and {:.0f} B per neighbour pair, {:.3g} pairs per "
                                       "disk at the densest packing",
                                       kBytesPerDisk, kBytesPerPair, e.pairs_per_disk);
   // The margin is to blame when the disks alone (at the default margin) would fit.
-  SolverSettings default_margin = solver;
-  default_margin.verlet_margin = SolverSettings{}.verlet_margin;
+  StepSettings default_margin = step;
+  default_margin.verlet_margin = StepSettings{}.verlet_margin;
   const MemoryEstimate usual = estimate_memory(radii, default_margin, kinetics);
-  if (usual.bytes <= limit && solver.verlet_margin > default_margin.verlet_margin)
+  if (usual.bytes <= limit && step.verlet_margin > default_margin.verlet_margin)
     throw InputError("solver.verlet_margin",
                      fmt::format("got {}: the neighbour lists of {} disks would need about {} of memory ({}), more "
                                  "than this machine's {}; expected a smaller margin",
-                                 solver.verlet_margin, radii.n, bytes_text(e.bytes), how, bytes_text(limit)));
+                                 step.verlet_margin, radii.n, bytes_text(e.bytes), how, bytes_text(limit)));
   const double per_disk = e.bytes / static_cast<double>(radii.n);
   throw InputError(count_key, fmt::format("{} disks would need about {} of memory ({}), more than this machine's "
                                           "{}; expected at most about {:.0f} disks here",

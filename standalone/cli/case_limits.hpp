@@ -37,7 +37,7 @@ struct MemoryEstimate {
 };
 inline constexpr double kBytesPerDisk = 1000.0;
 inline constexpr double kBytesPerPair = 400.0;
-MemoryEstimate estimate_memory(const RadiusStats& radii, const SolverSettings& solver, const BondKinetics& kinetics);
+MemoryEstimate estimate_memory(const RadiusStats& radii, const StepSettings& step, const BondKinetics& kinetics);
 
 // Physical memory, or the cgroup's memory limit if lower; 0 if unknown.
 std::uint64_t machine_memory_bytes();
@@ -45,7 +45,7 @@ std::uint64_t machine_memory_bytes();
 // Throws InputError naming `count_key` (e.g. "sample.n") or
 // "solver.verlet_margin", with the estimate and the machine's memory, when
 // the estimate exceeds `available_bytes` (0: unknown, nothing checked).
-void check_memory(const RadiusStats& radii, const SolverSettings& solver, const BondKinetics& kinetics,
+void check_memory(const RadiusStats& radii, const StepSettings& step, const BondKinetics& kinetics,
                   const std::string& count_key, std::uint64_t available_bytes);
 
 // One disk at the start of a run, as the time-step check needs it.

@@ -129,7 +129,7 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
   const WorldDef world{};
   const ContactLaw law{};
   const BondKinetics kinetics{};
-  const SolverSettings solver{};
+  const Settings settings{};
   const DiskDef disk_defaults{};
   const CaseDef case_defaults{};
   const SampleDef sample_defaults{};
@@ -191,16 +191,20 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
 
   // [solver]: one key per entry of the core's table (cemcd/solver_settings.hpp).
   for (const SolverSettingSpec& spec : solver_setting_specs()) {
-    KeySpec k{"solver", spec.key, T::Number, spec.unit, solver_setting_text(solver, spec), false, spec.bounds, {}, {},
+    KeySpec k{"solver", spec.key, T::Number, spec.unit, solver_setting_text(settings, spec), false, spec.bounds, {}, {},
               spec.meaning, {}};
     switch (spec.type) {
       case SolverSettingSpec::Type::Number:
-        k.set = [p = spec.number](CaseDef& c, std::size_t, const KeyValue& v) { c.world.solver.*p = number(v); };
+        k.set = [p = &spec](CaseDef& c, std::size_t, const KeyValue& v) {
+          Settings st = settings_of(c.world);  // the setting's group, whichever it is
+          setting_number(st, *p) = number(v);
+          set_settings(c.world, st);
+        };
         break;
       case SolverSettingSpec::Type::Integer:
         k.type = T::Integer;
         k.set = [p = spec.integer](CaseDef& c, std::size_t, const KeyValue& v) {
-          c.world.solver.*p = small_integer(v);
+          c.world.solver.*p = small_integer(v);  // integers are all the solver's own
         };
         break;
       case SolverSettingSpec::Type::Method:
@@ -208,7 +212,9 @@ std::vector<KeySpec> make_keys(const std::vector<StageKindSpec>& stage_kinds) {
         k.range = any_value();
         k.choices = solver_method_names();
         k.set = [key = std::string(spec.key)](CaseDef& c, std::size_t, const KeyValue& v) {
-          set_solver_setting(c.world.solver, key, text(v));
+          Settings st = settings_of(c.world);
+          set_solver_setting(st, key, text(v));
+          set_settings(c.world, st);
         };
         break;
     }

@@ -102,7 +102,7 @@ World world_from_start(const CaseDef& def) {
   World world(WorldState(*def.start->world));
   world.set_laws(def.world.bonded_law, def.world.unbonded_law);
   world.set_kinetics(def.world.kinetics);
-  world.set_solver(def.world.solver);  // rescales the stored impulses to the case's dt
+  world.set_settings(settings_of(def.world));  // rescales the stored impulses to the case's dt
   world.set_gravity(def.world.gravity);
   return world;
 }
@@ -130,7 +130,7 @@ std::string unverified_note(const fs::path& file) {
 RunSummary summarize(const World& world, const CaseDef& def, const RunBook& book) {
   RunSummary summary;
   summary.disks = world.n_disks();
-  summary.dt_s = world.state().solver.dt;
+  summary.dt_s = world.state().step.dt;
   summary.stress_scale_pa = def.stress_scale_pa;
   summary.bonds_at_start = book.bonds_at_start;
   const StepTally& tally = book.tally;

@@ -57,7 +57,7 @@ ordered_json common(const World& world, const StageEnd& e) {
   j["end_step"] = quantity(world.step_index(), "dimensionless");
   j["end_time"] = quantity(world.time(), "s");
   j["time"] = quantity(world.time() - e.time0_s, "s");
-  j["dt"] = quantity(world.state().solver.dt, "s");
+  j["dt"] = quantity(world.state().step.dt, "s");
   j["void_ratio"] = quantity(f.void_ratio, "dimensionless");
   j["p_star"] = quantity(f.p_star, "dimensionless");
   j["q_star"] = quantity(f.q_star, "dimensionless");

@@ -104,7 +104,7 @@ void shift_zone_if_stuck(const WorldState& s, Contact& c, const Constraint& con,
   if (!bond_sticks(c, con, laws)) return;
   Frame fi, fj, fi0, fj0;
   frames(s, c, fi, fj);
-  frames(s, c, fi0, fj0, s.solver.dt);
+  frames(s, c, fi0, fj0, s.step.dt);
   const Vec2 now = point_in_anchor(c, fi, fj), before = point_in_anchor(c, fi0, fj0);
   // The shift is small (creep, ~1e-10 m a step): kept apart from ref_a (~r),
   // where single precision could not hold it.

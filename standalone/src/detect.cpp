@@ -138,7 +138,7 @@ double detection_margin(const WorldState& s) {
   if (d.size() == 0) return 0.0;
   const auto [rmin_it, rmax_it] = std::minmax_element(d.r.begin(), d.r.end());
   // At least twice the creation gap of the largest pair, so bonds can form.
-  return std::max(s.solver.verlet_margin * 2.0 * *rmin_it,
+  return std::max(s.step.verlet_margin * 2.0 * *rmin_it,
                   2.0 * s.kinetics.delta_c * 2.0 * *rmax_it);
 }
 
@@ -272,6 +272,8 @@ Overlap largest_overlap(const WorldState& s) {
   WorldState copy;  // detection on a scratch copy: contacts only, no bonds
   copy.periodic = s.periodic;
   copy.width = s.width;
+  copy.step = s.step;
+  copy.bond = s.bond;
   copy.solver = s.solver;
   copy.kinetics = s.kinetics;
   copy.disks = s.disks;

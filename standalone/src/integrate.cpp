@@ -33,7 +33,7 @@ void update_inverse_masses(WorldState& s) {
 void free_velocities(WorldState& s) {
   Disks& d = s.disks;
   const std::size_t n = d.size();
-  const double dt = s.solver.dt;
+  const double dt = s.step.dt;
   const double gx = dt * s.gravity.x, gy = dt * s.gravity.y;
   for (std::size_t k = 0; k < n; ++k) {
     if (d.flags[k] & (kFixed | kOnBottomWall | kOnTopWall)) continue;
@@ -59,7 +59,7 @@ void free_velocities(WorldState& s) {
 double update_positions(WorldState& s) {
   Disks& d = s.disks;
   const std::size_t n = d.size();
-  const double dt = s.solver.dt;
+  const double dt = s.step.dt;
   const SolverBody& bottom = d.solver[n];
   const SolverBody& top = d.solver[n + 1];
   double vmax2 = 0.0;

@@ -16,7 +16,7 @@ bool in_slab(const std::optional<Slab>& slab, double y) {
 Stress2 stress_tensor(const World& world, double volume, std::optional<Slab> slab) {
   const WorldState& s = world.state();
   const Disks& d = s.disks;
-  const double dt = s.solver.dt;
+  const double dt = s.step.dt;
   Stress2 out;
   if (!(volume > 0.0)) return out;
   auto add = [&](double fx, double fy, double rx, double ry) {

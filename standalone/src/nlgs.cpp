@@ -26,16 +26,16 @@ SolveLaws solve_laws(const WorldState& s) {
   L.mu_r[1] = s.bonded_law.mu_r;
   L.h = s.bonded_law.h;
   L.sigma_a = s.bonded_law.sigma_a;
-  L.dt = s.solver.dt;
+  L.dt = s.step.dt;
   // Plastic rupture: no tangential or rolling creep is steered back (the
   // creep fields then hold the bond zone's shift, bonds.cpp).
-  L.beta = s.kinetics.rupture == BondRupture::Plastic ? 0.0 : s.solver.creep_correction;
+  L.beta = s.kinetics.rupture == BondRupture::Plastic ? 0.0 : s.bond.creep_correction;
   return L;
 }
 
 void prepare(WorldState& s, std::vector<Constraint>& out) {
   const Disks& d = s.disks;
-  const double dt = s.solver.dt;
+  const double dt = s.step.dt;
   const std::size_t nc = s.contacts.size();
   // Scratch sized to the contacts, exactly: the contact list only changes
   // at a rebuild, which releases the scratch first (step()); reallocated
@@ -72,7 +72,7 @@ void prepare(WorldState& s, std::vector<Constraint>& out) {
     // previous steps (NLGS round-off) is steered back within one step.
     if (ct.bonded) {
       // Overlaps are always removed in full; the creep by the fraction beta.
-      const double beta = s.solver.creep_correction;
+      const double beta = s.bond.creep_correction;
       c.bias = (beta * (g.gap - ct.gap0) + (1.0 - beta) * std::min(g.gap, 0.0)) / dt;
     } else {
       c.bias = g.gap / dt;
@@ -146,7 +146,7 @@ void store(const std::vector<Constraint>& cs, WorldState& s) {
   // Plastic rupture keeps the bond zone's shift in the creep fields (bonds.cpp).
   if (s.kinetics.rupture == BondRupture::Plastic) return;
   const SolveLaws L = solve_laws(s);
-  const double dt = s.solver.dt;
+  const double dt = s.step.dt;
   const std::vector<SolverBody>& bodies = s.disks.solver;
   const std::size_t nc = cs.size();
   for (std::size_t idx = 0; idx < nc; ++idx) {

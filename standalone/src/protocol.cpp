@@ -146,17 +146,17 @@ StageProgress begin_stage(World& world, const StageSpec& spec, const ProtocolLaw
   const double v_step = spec.kind == StageKind::Shear ? p.v_wall : p.v_ref;
   const double frac = spec.step_fraction > 0.0 ? spec.step_fraction : default_step_fraction(spec.kind);
   p.dt = spec.dt > 0.0 ? spec.dt : frac * laws.d_mean / v_step;
-  SolverSettings st = s.solver;
-  st.dt = p.dt;
+  Settings st = settings_of(s);
+  st.step.dt = p.dt;
   // Construction re-bonds every contact anyway and its clusters move: the
   // creep correction would only cost sweeps there (about 10x, measured).
   if (!protocol.creep_saved) {
-    protocol.creep_correction = st.creep_correction;
+    protocol.creep_correction = st.bond.creep_correction;
     protocol.creep_saved = true;
   }
   const bool construction = spec.kind == StageKind::Aggregate || spec.kind == StageKind::Densify;
-  st.creep_correction = construction ? 0.0 : protocol.creep_correction;
-  world.set_solver(st);
+  st.bond.creep_correction = construction ? 0.0 : protocol.creep_correction;
+  world.set_settings(st);
   return p;
 }
 

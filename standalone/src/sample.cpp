@@ -78,7 +78,7 @@ WorldDef lattice_packing(long n, unsigned seed) {
   def.bonded_law = ContactLaw{0.1, 30e3, 0.3, 0.0167};
   def.unbonded_law = ContactLaw{0.0, 0.0, 0.3, 0.0};
   def.kinetics.creation = BondCreation::Touching;
-  def.solver.dt = 1e-3;
+  def.step.dt = 1e-3;
   def.solver.tol = 1e-4;
   def.solver.tol_max = 1e-2;
   def.solver.max_iter = 1000;

@@ -11,25 +11,48 @@ namespace {
 
 using T = SolverSettingSpec::Type;
 namespace sb = solver_bounds;
+namespace stb = step_bounds;
+namespace bb = bond_bounds;
 
-SolverSettingSpec number(const char* key, const char* unit, Interval bounds, const char* expected,
-                         const char* meaning, std::uint32_t since, double SolverSettings::*field) {
+using G = SettingGroup;
+
+SolverSettingSpec spec(const char* key, T type, const char* unit, Interval bounds, const char* expected,
+                       const char* meaning, std::uint32_t since) {
   SolverSettingSpec s;
   s.key = key;
-  s.type = T::Number;
+  s.type = type;
   s.unit = unit;
   s.bounds = bounds;
   s.expected = expected;
   s.meaning = meaning;
   s.since = since;
-  s.number = field;
   return s;
 }
 
+// One constructor per kind of field: the member pointer says the group.
+SolverSettingSpec number(const char* key, const char* unit, Interval bounds, const char* expected,
+                         const char* meaning, std::uint32_t since, double StepSettings::*field) {
+  SolverSettingSpec s = spec(key, T::Number, unit, bounds, expected, meaning, since);
+  s.group = G::Step;
+  s.step_number = field;
+  return s;
+}
+SolverSettingSpec number(const char* key, const char* unit, Interval bounds, const char* expected,
+                         const char* meaning, std::uint32_t since, double BondSettings::*field) {
+  SolverSettingSpec s = spec(key, T::Number, unit, bounds, expected, meaning, since);
+  s.group = G::Bond;
+  s.bond_number = field;
+  return s;
+}
+SolverSettingSpec number(const char* key, const char* unit, Interval bounds, const char* expected,
+                         const char* meaning, std::uint32_t since, double SolverSettings::*field) {
+  SolverSettingSpec s = spec(key, T::Number, unit, bounds, expected, meaning, since);
+  s.number = field;
+  return s;
+}
 SolverSettingSpec integer(const char* key, const char* unit, Interval bounds, const char* expected,
                           const char* meaning, std::uint32_t since, int SolverSettings::*field) {
-  SolverSettingSpec s = number(key, unit, bounds, expected, meaning, since, nullptr);
-  s.type = T::Integer;
+  SolverSettingSpec s = spec(key, T::Integer, unit, bounds, expected, meaning, since);
   s.integer = field;
   return s;
 }
@@ -46,7 +69,7 @@ std::vector<SolverSettingSpec> make_specs() {
       "(experimental: projected Newton with a sparse LDL^T, to velocity_tol); docs/solver.md";
   method.since = 9;
   return {
-      number("dt", "s", sb::dt, "a time step", "time step", 4, &SolverSettings::dt),
+      number("dt", "s", stb::dt, "a time step", "time step", 4, &StepSettings::dt),
       number("tol", "dimensionless", sb::tol, "a tolerance",
              "nlgs: quadratic mean of a sweep's impulse changes / mean impulse; nlgs_proximal: rms natural-map "
              "residual",
@@ -59,12 +82,12 @@ std::vector<SolverSettingSpec> make_specs() {
               "sweeps between two convergence checks", 4, &SolverSettings::check_every),
       number("relax", "dimensionless", sb::relax, "an over-relaxation factor",
              "NLGS over-relaxation factor; 1: plain Gauss-Seidel", 4, &SolverSettings::relax),
-      number("verlet_margin", "dimensionless", sb::verlet_margin, "a margin / smallest diameter",
-             "neighbour-list margin / smallest diameter", 4, &SolverSettings::verlet_margin),
-      number("creep_correction", "dimensionless", sb::creep_correction, "a fraction",
+      number("verlet_margin", "dimensionless", stb::verlet_margin, "a margin / smallest diameter",
+             "neighbour-list margin / smallest diameter", 4, &StepSettings::verlet_margin),
+      number("creep_correction", "dimensionless", bb::creep_correction, "a fraction",
              "fraction of a sticking bond's creep (gap, slip, rotation drift) steered back per step (construction "
              "stages use 0)",
-             4, &SolverSettings::creep_correction),
+             4, &BondSettings::creep_correction),
       number("extrapolate", "sweeps", sb::extrapolate, "the largest move along an NLGS drift in sweeps (0: off)",
              "largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (docs/solver.md)", 5,
              &SolverSettings::extrapolate),
@@ -117,6 +140,28 @@ bool valid_method(SolverMethod m) {
 
 }  // namespace
 
+const char* setting_group_name(SettingGroup g) {
+  switch (g) {
+    case G::Step: return "step";
+    case G::Bond: return "bond";
+    case G::Solver: return "solver";
+  }
+  return "?";
+}
+
+double& setting_number(Settings& s, const SolverSettingSpec& spec) {
+  switch (spec.group) {
+    case G::Step: return s.step.*spec.step_number;
+    case G::Bond: return s.bond.*spec.bond_number;
+    case G::Solver: break;
+  }
+  return s.solver.*spec.number;
+}
+double setting_number(const Settings& s, const SolverSettingSpec& spec) {
+  return setting_number(const_cast<Settings&>(s), spec);  // only read
+}
+int& setting_integer(Settings& s, const SolverSettingSpec& spec) { return s.solver.*spec.integer; }
+
 const std::vector<SolverSettingSpec>& solver_setting_specs() {
   static const std::vector<SolverSettingSpec> specs = make_specs();
   return specs;
@@ -132,28 +177,28 @@ std::vector<std::string> solver_method_names() {
   return {method_name(SolverMethod::Nlgs), method_name(SolverMethod::Newton), method_name(SolverMethod::ProximalNlgs)};
 }
 
-void check_solver_settings(const SolverSettings& s) {
+void check_solver_settings(const Settings& s) {
   for (const SolverSettingSpec& spec : solver_setting_specs()) {
     switch (spec.type) {
       case T::Number: {
-        const double v = s.*spec.number;
+        const double v = setting_number(s, spec);
         // Integers pass the same Interval test as a double (exact for |n| < 2^53).
         if (!(std::isfinite(v) && spec.bounds.contains(v))) bad(spec, num(v));
         break;
       }
       case T::Integer: {
-        const int v = s.*spec.integer;
+        const int v = s.solver.*spec.integer;
         if (!spec.bounds.contains(v)) bad(spec, std::to_string(v));
         break;
       }
       case T::Method:
-        if (!valid_method(s.method)) bad(spec, std::to_string(static_cast<int>(s.method)));
+        if (!valid_method(s.solver.method)) bad(spec, std::to_string(static_cast<int>(s.solver.method)));
         break;
     }
   }
 }
 
-void set_solver_setting(SolverSettings& s, std::string_view key, std::string_view text) {
+void set_solver_setting(Settings& s, std::string_view key, std::string_view text) {
   const SolverSettingSpec* spec = find_solver_setting(key);
   if (spec == nullptr) throw InputError("solver." + std::string(key), "unknown solver setting");
   const std::string t(text);
@@ -162,27 +207,27 @@ void set_solver_setting(SolverSettings& s, std::string_view key, std::string_vie
       char* end = nullptr;
       const double v = std::strtod(t.c_str(), &end);
       if (t.empty() || end != t.c_str() + t.size()) bad(*spec, "'" + t + "'");
-      s.*spec->number = v;
+      setting_number(s, *spec) = v;
       return;
     }
     case T::Integer: {
       int v = 0;
       const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
       if (ec != std::errc() || ptr != t.data() + t.size()) bad(*spec, "'" + t + "'");
-      s.*spec->integer = v;
+      setting_integer(s, *spec) = v;
       return;
     }
     case T::Method:
       for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs})
         if (t == method_name(m)) {
-          s.method = m;
+          s.solver.method = m;
           return;
         }
       bad(*spec, "'" + t + "'");
   }
 }
 
-void set_solver_settings(SolverSettings& s, std::string_view text) {
+void set_solver_settings(Settings& s, std::string_view text) {
   std::size_t k = 0;
   while (k < text.size()) {
     while (k < text.size() && (text[k] == ' ' || text[k] == ',' || text[k] == '\t' || text[k] == '\n')) ++k;
@@ -197,25 +242,25 @@ void set_solver_settings(SolverSettings& s, std::string_view text) {
   }
 }
 
-std::string solver_setting_text(const SolverSettings& s, const SolverSettingSpec& spec) {
+std::string solver_setting_text(const Settings& s, const SolverSettingSpec& spec) {
   switch (spec.type) {
     case T::Number: {
       char buf[32];
-      const auto r = std::to_chars(buf, buf + sizeof buf, s.*spec.number);
+      const auto r = std::to_chars(buf, buf + sizeof buf, setting_number(s, spec));
       return std::string(buf, r.ptr);
     }
-    case T::Integer: return std::to_string(s.*spec.integer);
-    case T::Method: return method_name(s.method);
+    case T::Integer: return std::to_string(s.solver.*spec.integer);
+    case T::Method: return method_name(s.solver.method);
   }
   return "";
 }
 
-bool solver_setting_is_default(const SolverSettings& s, const SolverSettingSpec& spec) {
-  const SolverSettings d{};
+bool solver_setting_is_default(const Settings& s, const SolverSettingSpec& spec) {
+  const Settings d{};
   switch (spec.type) {
-    case T::Number: return s.*spec.number == d.*spec.number;
-    case T::Integer: return s.*spec.integer == d.*spec.integer;
-    case T::Method: return s.method == d.method;
+    case T::Number: return setting_number(s, spec) == setting_number(d, spec);
+    case T::Integer: return s.solver.*spec.integer == d.solver.*spec.integer;
+    case T::Method: return s.solver.method == d.solver.method;
   }
   return true;
 }

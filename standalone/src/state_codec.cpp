@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "cemcd/solver_settings.hpp"
 
@@ -17,7 +18,9 @@ static_assert(sizeof(Vec2) == 16);
 static_assert(sizeof(Wall) == 48);
 static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
-static_assert(sizeof(SolverSettings) == 104);
+static_assert(sizeof(StepSettings) == 16);
+static_assert(sizeof(BondSettings) == 8);
+static_assert(sizeof(SolverSettings) == 80);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
@@ -42,13 +45,15 @@ template <class A> void fields(A& a, BondKinetics& k) {
 // The solver's settings, in the table's order (cemcd/solver_settings.hpp:
 // each entry names the version that first holds it; older versions read
 // as the default).
-template <class A> void fields(A& a, SolverSettings& s) {
+// All three groups in one run, where the state's SolverSettings was before
+// the split: the bytes of every version stay.
+template <class A> void fields(A& a, Settings& s) {
   for (const SolverSettingSpec& spec : solver_setting_specs()) {
     if (a.version() < spec.since) continue;
     switch (spec.type) {
-      case SolverSettingSpec::Type::Number: a(s.*spec.number); break;
-      case SolverSettingSpec::Type::Integer: a(s.*spec.integer); break;
-      case SolverSettingSpec::Type::Method: a(s.method); break;
+      case SolverSettingSpec::Type::Number: a(setting_number(s, spec)); break;
+      case SolverSettingSpec::Type::Integer: a(setting_integer(s, spec)); break;
+      case SolverSettingSpec::Type::Method: a(s.solver.method); break;
     }
   }
 }
@@ -70,7 +75,15 @@ template <class A> void fields(A& a, Counters& c) {
 template <class A> void fields(A& a, BondBreak& b) { a(b.x); a(b.y); a(b.nx); a(b.ny); a(b.cause); }
 template <class A> void fields(A& a, WorldState& s) {
   a(s.gravity); a(s.density); a(s.periodic); a(s.width); a(s.bottom); a(s.top); a(s.bonded_law);
-  a(s.unbonded_law); a(s.kinetics); a(s.solver); a(s.disks); a(s.contacts); a(s.counters);
+  a(s.unbonded_law); a(s.kinetics);
+  Settings settings = settings_of(s);
+  a(settings);
+  if constexpr (std::is_same_v<A, FieldReader>) {
+    s.step = settings.step;
+    s.bond = settings.bond;
+    s.solver = settings.solver;
+  }
+  a(s.disks); a(s.contacts); a(s.counters);
   if (a.version() >= 10) a(s.last_breaks);  // versions 4-9: none
 }
 template <class A> void fields(A& a, StageProgress& p) {
@@ -100,15 +113,15 @@ template void fields(FieldReader&, StageSpec&);
 template void fields(FieldWriter&, ProtocolLaws&);
 template void fields(FieldReader&, ProtocolLaws&);
 
-std::uint32_t oldest_state_version(const SolverSettings& solver) {
+std::uint32_t oldest_state_version(const Settings& settings) {
   std::uint32_t version = kStateVersionWithoutWarmStart;
   for (const SolverSettingSpec& spec : solver_setting_specs())
-    if (spec.since > version && !solver_setting_is_default(solver, spec)) version = spec.since;
+    if (spec.since > version && !solver_setting_is_default(settings, spec)) version = spec.since;
   return version;
 }
 
 std::uint32_t oldest_state_version(const WorldState& state) {
-  return state.last_breaks.empty() ? oldest_state_version(state.solver) : kStateVersion;
+  return state.last_breaks.empty() ? oldest_state_version(settings_of(state)) : kStateVersion;
 }
 
 std::string encode_world_state(const WorldState& state, std::uint32_t version) {

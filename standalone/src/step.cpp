@@ -52,11 +52,11 @@ StepReport World::step() {
   //    solve carry none); the bonds' creep
   detail::store(m.constraints, s);
   m.top_wall_force_y = detail::force_y_on(s.contacts, m.constraints,
-                                          static_cast<std::int32_t>(s.disks.size()) + 1, st.dt);
+                                          static_cast<std::int32_t>(s.disks.size()) + 1, s.step.dt);
 
   // 7. integrate positions with the end-of-step velocities
   const double vmax = detail::update_positions(s);
-  s.counters.drift += st.dt * (2.0 * vmax + std::abs(s.disks.solver[s.disks.size() + 1].vy));
+  s.counters.drift += s.step.dt * (2.0 * vmax + std::abs(s.disks.solver[s.disks.size() + 1].vy));
 
   // 8. bonds: rupture, then creation
   rep.bonds_broken = detail::break_bonds(s, &m.constraints);
@@ -65,7 +65,7 @@ StepReport World::step() {
   }
 
   ++s.counters.step;
-  s.counters.time += st.dt;
+  s.counters.time += s.step.dt;
   m.report = rep;
   return rep;
 }

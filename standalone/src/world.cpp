@@ -46,10 +46,10 @@ void check_kinetics(const BondKinetics& k) {
   require_in("contact.omega", k.omega, kb::omega, "a rupture zone radius / l " + kb::omega.text());
 }
 
-// The solver settings, as set at construction or later (set_solver: a
+// The [solver] settings, as set at construction or later (set_settings: a
 // `sample.from` case's settings, a YADE engine's attributes): the table's
 // bounds (cemcd/solver_settings.hpp).
-void check_solver(const SolverSettings& s) { check_solver_settings(s); }
+void check_settings(const Settings& s) { check_solver_settings(s); }
 
 // --- bounds that keep the step's arithmetic finite (docs/reliability.md) ---
 
@@ -142,7 +142,7 @@ void check_definition(const WorldDef& def) {
   check_law(def.bonded_law, "contact");
   check_law(def.unbonded_law, "contact");
   check_kinetics(def.kinetics);
-  check_solver(def.solver);
+  check_settings(settings_of(def));
 
   double rmax = 0.0, rmin = HUGE_VAL;
   for (std::size_t k2 = 0; k2 < def.disks.size(); ++k2) {
@@ -184,7 +184,7 @@ void check_definition(const WorldDef& def) {
     if (def.top_wall) check_resolved("world.top_wall", *def.top_wall, rmin);
   }
   if (def.periodic_width && !def.disks.empty())
-    require(*def.periodic_width > 2.0 * (2.0 * rmax) * (1.0 + def.solver.verlet_margin), "world.periodic_width",
+    require(*def.periodic_width > 2.0 * (2.0 * rmax) * (1.0 + def.step.verlet_margin), "world.periodic_width",
             "got " + num(*def.periodic_width) + ", expected more than twice the largest diameter (" +
                 num(2.0 * rmax) + " m) plus the detection margin");
 }
@@ -291,7 +291,7 @@ void check_world_state(const WorldState& s) {
           "contact.bond", "unknown bond creation");
   require(s.kinetics.rupture == BondRupture::Displacement || s.kinetics.rupture == BondRupture::Plastic,
           "contact.rupture", "unknown bond rupture");
-  check_solver(s.solver);
+  check_settings(settings_of(s));
   check_disks_of_state(s);
   check_contacts_of_state(s);
   const Counters& c = s.counters;
@@ -313,6 +313,8 @@ World::World(const WorldDef& def) : impl_(std::make_unique<Impl>()) {
   s.bonded_law = def.bonded_law;
   s.unbonded_law = def.unbonded_law;
   s.kinetics = def.kinetics;
+  s.step = def.step;
+  s.bond = def.bond;
   s.solver = def.solver;
   Disks& d = s.disks;
   const std::size_t n = def.disks.size();
@@ -401,17 +403,24 @@ void World::set_kinetics(const BondKinetics& k) {
   }
   s.kinetics = k;
 }
-void World::set_solver(const SolverSettings& st) {
-  check_solver(st);
+void World::set_settings(const Settings& st) {
+  check_settings(st);
   WorldState& s = impl_->s;
   // Stored impulses are forces x dt: rescale them so that the reported forces
   // and the next warm start stay the same when the time step changes.
-  if (st.dt != s.solver.dt && s.solver.dt > 0.0) {
-    const double k = st.dt / s.solver.dt;
+  if (st.step.dt != s.step.dt && s.step.dt > 0.0) {
+    const double k = st.step.dt / s.step.dt;
     for (Contact& c : s.contacts)
       for (double& p : c.impulse) p *= k;
   }
-  s.solver = st;
+  s.step = st.step;
+  s.bond = st.bond;
+  s.solver = st.solver;
+}
+void World::set_solver(const SolverSettings& solver) {
+  Settings st = settings_of(impl_->s);
+  st.solver = solver;
+  set_settings(st);
 }
 void World::set_gravity(Vec2 g) { impl_->s.gravity = g; }
 
@@ -516,7 +525,7 @@ std::vector<DiskView> World::disks() const {
 std::vector<ContactView> World::contacts() const {
   const WorldState& s = impl_->s;
   const Disks& d = s.disks;
-  const double dt = s.solver.dt;
+  const double dt = s.step.dt;
   std::vector<ContactView> out;
   out.reserve(s.contacts.size());
   for (const Contact& c : s.contacts) {

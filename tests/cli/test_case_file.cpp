@@ -45,13 +45,14 @@ TEST(cli_case_file, DefaultsAreTheCoreDefaults) {
   EXPECT_EQ(c.world.kinetics.delta_c, BondKinetics{}.delta_c);
   EXPECT_EQ(c.world.kinetics.omega, BondKinetics{}.omega);
   EXPECT_EQ(c.world.kinetics.creation, BondKinetics{}.creation);
-  const SolverSettings s{};
-  EXPECT_EQ(c.world.solver.dt, s.dt);
-  EXPECT_EQ(c.world.solver.tol, s.tol);
-  EXPECT_EQ(c.world.solver.tol_max, s.tol_max);
-  EXPECT_EQ(c.world.solver.max_iter, s.max_iter);
-  EXPECT_EQ(c.world.solver.check_every, s.check_every);
-  EXPECT_EQ(c.world.solver.verlet_margin, s.verlet_margin);
+  const Settings s{};
+  EXPECT_EQ(c.world.step.dt, s.step.dt);
+  EXPECT_EQ(c.world.solver.tol, s.solver.tol);
+  EXPECT_EQ(c.world.solver.tol_max, s.solver.tol_max);
+  EXPECT_EQ(c.world.solver.max_iter, s.solver.max_iter);
+  EXPECT_EQ(c.world.solver.check_every, s.solver.check_every);
+  EXPECT_EQ(c.world.step.verlet_margin, s.step.verlet_margin);
+  EXPECT_EQ(c.world.bond.creep_correction, s.bond.creep_correction);
   EXPECT_DOUBLE_EQ(c.stress_scale_pa, 3000.0);  // h * sigma_a of the paper's bonded law
   ASSERT_EQ(c.world.disks.size(), 1u);
   EXPECT_EQ(c.world.disks[0].vx, DiskDef{}.vx);
@@ -89,7 +90,7 @@ TEST(cli_case_file, Overrides) {
   EXPECT_EQ(c.stages[0].steps, 7);
   EXPECT_EQ(c.world.kinetics.creation, BondCreation::Always);  // the later override wins
   EXPECT_EQ(c.world.gravity.y, -9.81);
-  EXPECT_EQ(c.world.solver.dt, 2e-5);
+  EXPECT_EQ(c.world.step.dt, 2e-5);
   EXPECT_EQ(*c.world.periodic_width, 0.1);
 }
 
@@ -177,7 +178,7 @@ std::vector<double> probe_values(const Interval& parser, const Interval& core, b
 // The parser and the core read one table of solver bounds (types.hpp
 // solver_bounds): at each end of each [solver] key's interval, as the parser
 // has it and as the core's table has it, and just beyond that end, the parser
-// accepts a value exactly when the core's own check (World::set_solver, the
+// accepts a value exactly when the core's own check (World::set_settings, the
 // guard of settings made in code) does.
 TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
   WorldDef def;
@@ -185,23 +186,28 @@ TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
   def.disks[0].r = 0.005;
   World world(def);
   namespace sb = solver_bounds;
-  const std::map<std::string, std::pair<double SolverSettings::*, Interval>> reals = {
-      {"dt", {&SolverSettings::dt, sb::dt}},
-      {"tol", {&SolverSettings::tol, sb::tol}},
-      {"tol_max", {&SolverSettings::tol_max, sb::tol_max}},
-      {"relax", {&SolverSettings::relax, sb::relax}},
-      {"creep_correction", {&SolverSettings::creep_correction, sb::creep_correction}},
-      {"extrapolate", {&SolverSettings::extrapolate, sb::extrapolate}},
-      {"warm_start", {&SolverSettings::warm_start, sb::warm_start}},
-      {"verlet_margin", {&SolverSettings::verlet_margin, sb::verlet_margin}},
-      {"velocity_tol", {&SolverSettings::velocity_tol, sb::velocity_tol}},
-      {"proximal_stiffness", {&SolverSettings::proximal_stiffness, sb::proximal_stiffness}}};
-  const std::map<std::string, std::pair<int SolverSettings::*, Interval>> integers = {
-      {"max_iter", {&SolverSettings::max_iter, sb::max_iter}},
-      {"check_every", {&SolverSettings::check_every, sb::check_every}},
-      {"threads", {&SolverSettings::threads, sb::threads}},
-      {"newton_sweeps", {&SolverSettings::newton_sweeps, sb::newton_sweeps}},
-      {"newton_max_solves", {&SolverSettings::newton_max_solves, sb::newton_max_solves}}};
+  // Where each key's value is, written here apart from the registry.
+  using Real = double& (*)(Settings&);
+  using Int = int& (*)(Settings&);
+#define CEMCD_FIELD(T, group, name) +[](Settings& st) -> T& { return st.group.name; }
+  const std::map<std::string, std::pair<Real, Interval>> reals = {
+      {"dt", {CEMCD_FIELD(double, step, dt), step_bounds::dt}},
+      {"tol", {CEMCD_FIELD(double, solver, tol), sb::tol}},
+      {"tol_max", {CEMCD_FIELD(double, solver, tol_max), sb::tol_max}},
+      {"relax", {CEMCD_FIELD(double, solver, relax), sb::relax}},
+      {"creep_correction", {CEMCD_FIELD(double, bond, creep_correction), bond_bounds::creep_correction}},
+      {"extrapolate", {CEMCD_FIELD(double, solver, extrapolate), sb::extrapolate}},
+      {"warm_start", {CEMCD_FIELD(double, solver, warm_start), sb::warm_start}},
+      {"verlet_margin", {CEMCD_FIELD(double, step, verlet_margin), step_bounds::verlet_margin}},
+      {"velocity_tol", {CEMCD_FIELD(double, solver, velocity_tol), sb::velocity_tol}},
+      {"proximal_stiffness", {CEMCD_FIELD(double, solver, proximal_stiffness), sb::proximal_stiffness}}};
+  const std::map<std::string, std::pair<Int, Interval>> integers = {
+      {"max_iter", {CEMCD_FIELD(int, solver, max_iter), sb::max_iter}},
+      {"check_every", {CEMCD_FIELD(int, solver, check_every), sb::check_every}},
+      {"threads", {CEMCD_FIELD(int, solver, threads), sb::threads}},
+      {"newton_sweeps", {CEMCD_FIELD(int, solver, newton_sweeps), sb::newton_sweeps}},
+      {"newton_max_solves", {CEMCD_FIELD(int, solver, newton_max_solves), sb::newton_max_solves}}};
+#undef CEMCD_FIELD
   std::vector<const cli::KeySpec*> keys;
   for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of("solver")) {
     if (k->type != cli::ValueType::String) {
@@ -225,14 +231,14 @@ TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
       char text[40];
       std::snprintf(text, sizeof text, integer ? "%.0f" : "%.17g", v);
       const bool parser_accepts = error_of("[solver]\n" + k->key + " = " + text + "\n" + kMinimal) == "(no error)";
-      SolverSettings st = world.state().solver;
+      Settings st = settings_of(world.state());
       if (integer)
-        st.*integers.at(k->key).first = static_cast<int>(v);
+        integers.at(k->key).first(st) = static_cast<int>(v);
       else
-        st.*reals.at(k->key).first = v;
+        reals.at(k->key).first(st) = v;
       bool core_accepts = true;
       try {
-        world.set_solver(st);
+        world.set_settings(st);
       } catch (const InputError&) {
         core_accepts = false;
       }

@@ -77,7 +77,7 @@ TEST(cli_case_limits, TheEstimateOfASampleMatchesItsDisks) {
   EXPECT_GT(b.r_min, 0.99 * a.r_min);
   // Equal disks with the default margin: reach 2.2 r, 0.45 * 2.2^2 + 1 pairs per disk.
   cli::RadiusStats equal{1000, 0.005, 0.005, 0.005, 0.005 * 0.005};
-  const cli::MemoryEstimate e = cli::estimate_memory(equal, SolverSettings{}, BondKinetics{});
+  const cli::MemoryEstimate e = cli::estimate_memory(equal, StepSettings{}, BondKinetics{});
   EXPECT_NEAR(e.pairs_per_disk, 0.45 * 2.2 * 2.2 + 1.0, 1e-12);
   EXPECT_NEAR(e.bytes, 1000 * (cli::kBytesPerDisk + e.pairs_per_disk * cli::kBytesPerPair), 1e-6);
 }
@@ -98,7 +98,7 @@ TEST(cli_case_limits, TheEstimateIsWithinAFactorTwoOfTheMeasuredPeak) {
   SampleDef sd;
   sd.n = n;
   sd.d_min = sd.d_max = sd.spacing = 1.0;
-  const double estimate = cli::estimate_memory(cli::radius_stats(sd), SolverSettings{}, BondKinetics{}).bytes;
+  const double estimate = cli::estimate_memory(cli::radius_stats(sd), StepSettings{}, BondKinetics{}).bytes;
   RecordProperty("peak_bytes", std::to_string(peak));
   RecordProperty("estimate_bytes", std::to_string(estimate));
   EXPECT_GE(estimate, peak) << "peak " << peak << " B";

@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     cli::Checkpoint c = cli::decode_checkpoint(bytes);
     std::uint32_t version = 0;
     std::memcpy(&version, bytes.data() + 8, 4);
-    if (c.verified && version == oldest_state_version(c.world.solver) &&
+    if (c.verified && version == oldest_state_version(c.world) &&
         cli::encode_checkpoint(c.case_hash, c.world, c.book) != bytes)
       std::abort();  // read and written differently: a field is lost or changed
     World world(std::move(c.world));

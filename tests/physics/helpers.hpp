@@ -24,7 +24,7 @@ inline ContactLaw frictional(double mu_s) {
 inline WorldDef base_def() {
   WorldDef def;
   def.density = 2600.0;
-  def.solver.dt = 1e-4;
+  def.step.dt = 1e-4;
   def.solver.tol = 1e-12;
   def.solver.tol_max = 1e-11;
   def.solver.max_iter = 10000;

@@ -64,7 +64,7 @@ TEST(Bonds, TensionAboveThresholdOpensAndBreaksAfterOmega) {
     DiskDef b;
     WorldDef def = bonded_pair(false, b);
     def.kinetics.rupture = mode;
-    const double l = 0.01, fa = 0.1 * l * 30e3, dt = def.solver.dt;
+    const double l = 0.01, fa = 0.1 * l * 30e3, dt = def.step.dt;
     b.fx = 1.5 * fa;
     def.disks.push_back(b);
     World world(def);

@@ -39,7 +39,7 @@ Wedge wedge(double warm_start, double towards) {
   right.fixed = left.fixed = true;
   def.disks = {free, right, left};
   World world(def);
-  const double f = disk_mass(def.density, r) * v / def.solver.dt;
+  const double f = disk_mass(def.density, r) * v / def.step.dt;
   return {std::move(world), f};
 }
 

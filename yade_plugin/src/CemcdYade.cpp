@@ -17,7 +17,7 @@
 #include <pkg/dem/ScGeom.hpp>
 
 #include <cmath>
-#include <cstring>
+#include <cstdlib>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -240,7 +240,7 @@ void CemcdEngine::build()
 	def.kinetics.omega        = mat->omega;
 	def.kinetics.creation     = creation_from(bondCreation);
 	def.kinetics.rupture      = rupture_from(bondRupture);
-	def.solver.dt             = scene->dt;
+	def.step.dt               = scene->dt;
 	def.solver.tol            = tol;
 	def.solver.tol_max        = tolMax;
 	def.solver.max_iter       = maxIter;
@@ -249,10 +249,12 @@ void CemcdEngine::build()
 	def.solver.extrapolate    = extrapolate;
 	def.solver.warm_start     = warmStart;
 	def.solver.threads        = threads;
-	def.solver.verlet_margin  = verletMargin;
+	def.step.verlet_margin    = verletMargin;
 
 	try {
-		cemcd::set_solver_settings(def.solver, solverSettings);
+		cemcd::Settings settings = cemcd::settings_of(def);
+		cemcd::set_solver_settings(settings, solverSettings);
+		cemcd::set_settings(def, settings);
 		m.world = std::make_unique<cemcd::World>(def);
 	} catch (const cemcd::InputError& e) {
 		// The core names disks by their index k among the engine's spheres.
@@ -336,26 +338,31 @@ void CemcdEngine::applyControls()
 	m.laws.initial              = L.initial;
 	m.laws.residual             = L.residual;
 
-	cemcd::SolverSettings st = s.solver;
-	st.dt                    = scene->dt;
-	st.tol                   = tol;
-	st.tol_max               = tolMax;
-	st.max_iter              = maxIter;
-	st.check_every           = checkEvery;
-	st.relax                 = relax;
-	st.extrapolate           = extrapolate;
-	st.warm_start            = warmStart;
-	st.threads               = threads;
-	st.verlet_margin         = verletMargin;
-	if (!(st.dt > 0)) fail("O.dt must be > 0");
+	const cemcd::Settings now = cemcd::settings_of(s);
+	cemcd::Settings       st  = now;
+	st.step.dt                = scene->dt;
+	st.solver.tol             = tol;
+	st.solver.tol_max         = tolMax;
+	st.solver.max_iter        = maxIter;
+	st.solver.check_every     = checkEvery;
+	st.solver.relax           = relax;
+	st.solver.extrapolate     = extrapolate;
+	st.solver.warm_start      = warmStart;
+	st.solver.threads         = threads;
+	st.step.verlet_margin     = verletMargin;
+	if (!(st.step.dt > 0)) fail("O.dt must be > 0");
 	try {
 		cemcd::set_solver_settings(st, solverSettings);
 	} catch (const cemcd::InputError& e) {
 		fail(e.what());
 	}
-	if (std::memcmp(&st, &s.solver, sizeof st) != 0) {
+	// Compared setting by setting through the registry (exact: the shortest text of a double is unique).
+	bool changed = false;
+	for (const cemcd::SolverSettingSpec& spec : cemcd::solver_setting_specs())
+		changed = changed || cemcd::solver_setting_text(st, spec) != cemcd::solver_setting_text(now, spec);
+	if (changed) {
 		try {
-			w.set_solver(st);  // checks the settings (the core's solver.* names: warmStart is solver.warm_start)
+			w.set_settings(st); // checks the settings (the core's solver.* names: warmStart is solver.warm_start)
 		} catch (const cemcd::InputError& e) {
 			fail(e.what());
 		}
@@ -401,7 +408,7 @@ void CemcdEngine::syncFromStage()
 		lawSet = "test";
 	else if (same_law(s.bonded_law, L.initial) && same_law(s.unbonded_law, L.initial))
 		lawSet = "single";
-	scene->dt = s.solver.dt;
+	scene->dt = s.step.dt;
 }
 
 // ----------------------------------------------------------------- step ----
@@ -474,7 +481,7 @@ void CemcdEngine::writeBack()
 		if (j >= 0) return diskBodies[j];
 		return j == cemcd::kBottomWall ? bottomWallId : topWallId;
 	};
-	const double dt = s.solver.dt;
+	const double dt = s.step.dt;
 	for (const cemcd::ContactView& c : cs) {
 		const double rj = c.j >= 0 ? radius[c.j] : 0.0;
 		// The impulses acted along the normal of the step's start; contacts()

@@ -154,7 +154,7 @@ public:
 		((Real,extrapolate,cemcd::SolverSettings{}.extrapolate,,"largest move along a steady NLGS drift, in sweeps of the drift; 0: plain NLGS (the studies use 200)"))
 		((Real,warmStart,cemcd::SolverSettings{}.warm_start,,"fraction of the last step's impulses the NLGS starts from, in [0, 1] (solver.warm_start); 1: full warm start"))
 		((int,threads,cemcd::SolverSettings{}.threads,,"NLGS parts (solver.threads): n >= 2 sweeps n slabs, then the contacts between them (another Gauss-Seidel order; the plugin is built without OpenMP, so the parts run one after the other, with the standalone program's bits)"))
-		((Real,verletMargin,cemcd::SolverSettings{}.verlet_margin,,"neighbour-list margin / smallest diameter"))
+		((Real,verletMargin,cemcd::StepSettings{}.verlet_margin,,"neighbour-list margin / smallest diameter"))
 		((std::string,solverSettings,"",,"any further solver settings as 'key=value key=value', with the [solver] keys, units and bounds of the standalone case file (cemcd run --help), e.g. 'method=nlgs_proximal proximal_stiffness=1e6'; applied after the attributes above"))
 		((Real,stressScale,cemcd::ProtocolLaws{}.stress_scale,,"scale of sigma*, p*, q*, Pa (the paper's h*sigma_a = 3 kPa, also for the cohesionless reference)"))
 		((Real,dMean,cemcd::ProtocolLaws{}.d_mean,,"mean diameter <d>, m (time-step rule of the stages, inertia number)"))

@@ -134,6 +134,8 @@ struct WorldState {
   Wall bottom, top;
   ContactLaw bonded_law, unbonded_law;
   BondKinetics kinetics;
+  StepSettings step;
+  BondSettings bond;
   SolverSettings solver;
   Disks disks;
   std::vector<Contact> contacts;  // sorted by (i, j, shift)
@@ -142,5 +144,8 @@ struct WorldState {
   // run reads it after the step to count the ruptures by cause and place.
   std::vector<BondBreak> last_breaks;
 };
+
+// The state's settings as the registry reads them (solver_settings.hpp).
+inline Settings settings_of(const WorldState& s) { return {s.step, s.bond, s.solver}; }
 
 }  // namespace cemcd

@@ -30,7 +30,7 @@ inline constexpr std::uint32_t kStateVersionWithoutWarmStart = 7;
 // The oldest version that holds these settings (a setting newer than
 // version 7 at its default needs no newer version) and this state (no bond
 // ruptures of the last step: version 9 or older).
-std::uint32_t oldest_state_version(const SolverSettings& solver);
+std::uint32_t oldest_state_version(const Settings& settings);
 std::uint32_t oldest_state_version(const WorldState& state);
 
 // The field lists, for a front end that writes these structs inside its own

@@ -89,20 +89,33 @@ enum class SolverMethod : std::uint8_t {
   ProximalNlgs,  // NLGS sweeps on the proximal problem, to tol / tol_max on its natural-map residual
 };
 
-struct SolverSettings {
-  double dt = 1e-4;       // time step, s
-  double tol = 1e-6;      // NLGS convergence: quadratic mean of impulse changes / mean impulse, dimensionless
-  double tol_max = 1e-4;  // NLGS convergence: largest impulse change / mean impulse, dimensionless
-  int max_iter = 2000;    // NLGS sweeps per step, cap (reaching it is reported, never silent)
-  int check_every = 5;    // NLGS sweeps between two convergence checks
-  double relax = 1.0;     // NLGS over-relaxation of sticking updates, in (0, 2); 1 = plain Gauss-Seidel (see README: >1 fails on some indeterminate bonded systems), dimensionless
+// The settings of a case's [solver] table come in three groups, by the part
+// of the code that reads them; each is described once, with its key, in the
+// registry (cemcd/solver_settings.hpp), which says its group.
+
+// The time step's own settings (integrate.cpp, detect.cpp).
+struct StepSettings {
+  double dt = 1e-4;            // time step, s
   double verlet_margin = 0.1;  // neighbour-list margin / smallest diameter, dimensionless
+};
+
+// The bonds' settings (nlgs.cpp's creep bias).
+struct BondSettings {
   // Fraction of an intact bond's creep (gap, slip and rotation drift while it
   // sticks, left by the NLGS tolerance) steered back at the next step. Without
   // it the drift of a loaded sample at rest accumulates until bonds leave
   // Omega and the sample collapses spontaneously; 1 (full correction) heats
   // moving clusters. Dimensionless, in [0, 1].
   double creep_correction = 0.2;
+};
+
+// The contact solver's own settings (src/solver/, nlgs.cpp).
+struct SolverSettings {
+  double tol = 1e-6;      // NLGS convergence: quadratic mean of impulse changes / mean impulse, dimensionless
+  double tol_max = 1e-4;  // NLGS convergence: largest impulse change / mean impulse, dimensionless
+  int max_iter = 2000;    // NLGS sweeps per step, cap (reaching it is reported, never silent)
+  int check_every = 5;    // NLGS sweeps between two convergence checks
+  double relax = 1.0;     // NLGS over-relaxation of sticking updates, in (0, 2); 1 = plain Gauss-Seidel (see README: >1 fails on some indeterminate bonded systems), dimensionless
   // Following a steady drift of the NLGS (see src/extrapolate.hpp): the
   // largest move along it, in sweeps of the drift; 0: plain NLGS. Sweeps.
   double extrapolate = 0.0;
@@ -135,21 +148,32 @@ struct SolverSettings {
 };
 inline constexpr int kMaxSolverThreads = 64;  // bound of SolverSettings::threads
 
-// The admissible values of each SolverSettings field, written once: the
-// core's check (world.cpp check_solver) and the case-file parser (cli/keys.cpp,
-// whose message also names the file line or --set) both read them.
+// The three groups together: what the registry reads and writes.
+struct Settings {
+  StepSettings step;
+  BondSettings bond;
+  SolverSettings solver;
+};
+
+// The admissible values of each setting, written once: the registry
+// (solver_settings.cpp), hence the core's check and the case-file parser,
+// reads them.
+namespace step_bounds {
+inline constexpr Interval dt = positive();  // s
+inline constexpr Interval verlet_margin = positive();
+}  // namespace step_bounds
+namespace bond_bounds {
+inline constexpr Interval creep_correction = fraction();
+}  // namespace bond_bounds
 namespace solver_bounds {
-inline constexpr Interval dt = positive();             // s
 inline constexpr Interval tol = positive();
 inline constexpr Interval tol_max = positive();
 inline constexpr Interval max_iter = at_least(1);      // sweeps
 inline constexpr Interval check_every = at_least(1);   // sweeps
 inline constexpr Interval relax = open_between(0.0, 2.0);  // 2 and above diverge; 1: plain Gauss-Seidel
-inline constexpr Interval creep_correction = fraction();
 inline constexpr Interval extrapolate = non_negative();  // sweeps; 0: off
 inline constexpr Interval warm_start = fraction();
 inline constexpr Interval threads = between(1.0, kMaxSolverThreads);
-inline constexpr Interval verlet_margin = positive();
 inline constexpr Interval velocity_tol = positive();
 inline constexpr Interval proximal_stiffness = at_least(1.0);  // 1: W doubled
 inline constexpr Interval newton_sweeps = at_least(0);      // sweeps
@@ -189,9 +213,20 @@ struct WorldDef {
   ContactLaw bonded_law;                 // law of intact bonds
   ContactLaw unbonded_law;               // law of contacts without an intact bond (f_a = 0 whatever h, sigma_a)
   BondKinetics kinetics;
-  SolverSettings solver;
+  StepSettings step;                     // [solver] dt, verlet_margin
+  BondSettings bond;                     // [solver] creep_correction
+  SolverSettings solver;                 // the rest of [solver]
   std::vector<DiskDef> disks;
 };
+
+// The definition's settings as the registry reads them (solver_settings.hpp),
+// and back.
+inline Settings settings_of(const WorldDef& d) { return {d.step, d.bond, d.solver}; }
+inline void set_settings(WorldDef& d, const Settings& s) {
+  d.step = s.step;
+  d.bond = s.bond;
+  d.solver = s.solver;
+}
 
 // As law_bounds, for the numbers of WorldDef that have a sign (a wall's y and
 // the gravity may be any finite number).

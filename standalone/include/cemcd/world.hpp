@@ -98,6 +98,9 @@ class World {
   // --- control (stages use these) ---
   void set_laws(const ContactLaw& bonded, const ContactLaw& unbonded);
   void set_kinetics(const BondKinetics& kinetics);
+  // The [solver] settings, all groups or the solver's own (checked; a new dt
+  // rescales the stored impulses, which are forces x dt).
+  void set_settings(const Settings& settings);
   void set_solver(const SolverSettings& solver);
   void set_gravity(Vec2 g);
   // Every pair with gap < delta_c * l becomes bonded now, with a fresh rupture
