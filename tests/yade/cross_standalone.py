@@ -5,7 +5,8 @@ DIR holds case.toml (tests/yade/cross_case.py) and standalone/ (the output of
 in a YADE scene (disk k = body k, the bottom wall a Box, the top wall by its y,
 periodicity from O.cell), runs the same steps with CemcdEngine, writes
 DIR/plugin/{bodies,contacts}.csv and compares: positions, velocities and
-forces must agree to 1e-9 relative. Prints PASS/FAIL; exit status 0/1.
+forces must agree to 1e-9 relative, and the last series row (observe()) to
+the bit. Prints PASS/FAIL; exit status 0/1.
 """
 import csv
 import math
@@ -118,6 +119,22 @@ for key in set(mine) & set(theirs):
         ok = False
         print('bond state differs at', key)
     nb += int(c[7])
+# The series row: the plugin's observe() and the standalone's series.csv are
+# built by the same core function (cemcd/observe.hpp), so the last row
+# (output every = steps) must match to the bit; the columns that need the
+# engine's stressScale / dMean, which the case does not pass, are left out.
+row = cd.observe()
+ref_row = rows(os.path.join(DIR, 'standalone', 'series.csv'))[-1]
+row_columns = ['step', 'gamma', 'sxx', 'syy', 'sxy', 'syx', 'eps_p', 'eps_q', 'void_ratio', 'y_wall', 'x_wall',
+               'n_contacts', 'n_bonded', 'kappa', 'iterations', 'kinetic_energy', 'coordination', 'v_wall',
+               'wall_force_y', 'converged']
+for name in row_columns:
+    a, b = row[name], ref_row[name]
+    same = math.isnan(a) if b == '' else float(a) == float(b)
+    if not same:
+        ok = False
+        print(f'series row differs in {name}: plugin {a!r}, standalone {b!r}')
+print(f'[cross] series row at step {ref_row["step"]}: {len(row_columns)} columns compared to the bit')
 summary = ', '.join(f'{k} {v:.2e}' for k, v in sorted(worst.items()))
 print(f'[cross] rupture {C.get("rupture", "displacement")}: {len(disks)} disks, {len(contacts)} contacts ({nb} bonded), {steps} steps; '
       f'largest relative differences: {summary}')
