@@ -3,8 +3,6 @@
 //  - EngineSnapshot: everything CemcdEngine must keep across O.save/O.load,
 //    encoded as hex text (safe in YADE's XML and binary archives), with a
 //    CRC-64 so that a damaged save is refused, not restored.
-//  - Row: one series.csv row of the standalone program (same columns, same
-//    definitions), computed with the core's measure functions.
 //  - Force vectors of a contact for YADE's force container.
 #pragma once
 
@@ -12,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "cemcd/measure.hpp"
 #include "cemcd/protocol.hpp"
 #include "cemcd/world.hpp"
 
@@ -31,22 +28,12 @@ struct EngineSnapshot {
   double ref_x_shift = 0.0;  // m: top wall's x shift at the reference
 };
 
-// Hex text of the snapshot ("cemcd-yade-2:" prefix, "~" and its CRC-64 at
-// the end); decode checks the CRC before anything else and throws
-// std::runtime_error on anything it did not write, damaged or truncated
-// (version 1, without a CRC, is still read).
+// Hex text of the snapshot ("cemcd-yade-3:" prefix, the core's state codec,
+// "~" and its CRC-64 at the end); decode checks the CRC before anything else
+// and throws std::runtime_error on anything it did not write, damaged or
+// truncated, and on versions 1-2 (raw struct copies of older plugins).
 std::string encode(const EngineSnapshot& s);
 EngineSnapshot decode(const std::string& text);
-
-// One row of series.csv (cemcd::cli observe() semantics; empty = NaN).
-struct Row {
-  double gamma, p_star, q_star, sxx, syy, sxy, syx, eps_p, eps_q, void_ratio, y_wall, x_wall, kappa;
-  int n_contacts = 0, n_bonded = 0;
-  double coordination = 0.0, kinetic_energy = 0.0;
-  double sigma_star, v_wall, wall_force_y, inertia_number;
-};
-// ref_height <= 0: no strain reference (gamma, eps empty).
-Row observe(const World& world, double ref_height, double ref_x_shift, double stress_scale, double d_mean);
 
 // Forces of one contact (from World::contacts()) in the plane: on j (fj) and
 // on i (-fj); torques with the core's lever arms (the radii) plus the
@@ -56,8 +43,4 @@ struct ContactForces {
   double ti = 0.0, tj = 0.0;  // torques on i and j, N
 };
 ContactForces contact_forces(const ContactView& c, double ri, double rj);
-
-// The sizes the codec was written for: a static_assert in bridge.cpp fails
-// when the core's state structs change, so the codec cannot silently drop a
-// new field.
 }  // namespace cemcd::yade_bridge
