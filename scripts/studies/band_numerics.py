@@ -10,6 +10,7 @@ with four solver settings, everything else equal:
   dt2    base with half the time step (step_fraction 0.001)
   tight  base with tol 1e-6, tol_max 1e-4 (about 10x smaller true velocity error)
   loose  LMGC90-style: tol 1.666e-4 (quadratic mean), tol_max 1e6 (never binds), check_every 50, extrapolate 0
+  base_long  base sheared further (its rows repeat base's bit for bit up to base's gamma_max)
 
   band_numerics.py cases  [--work DIR]                 write the case files (DIR/cases)
   band_numerics.py run    [--work DIR] [NAME ...]      run what is missing, one cemcd at a time, nice 19
