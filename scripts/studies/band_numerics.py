@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Is the wide shear band of the steady shears numerical or the model's? (issue 52, item 3.)
+"""Is the wide shear band of the steady shears numerical or the model's?
 
 One 2,500-disk sample (seed 1, aggregated, densified at sigma* = 0.01), confined and sheared at one sigma*
 with four solver settings, everything else equal:
