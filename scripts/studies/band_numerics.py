@@ -34,12 +34,10 @@ from pathlib import Path
 # ------------------------------------------------------------------ the cases
 N = 2500
 SEED = 1
-D_MEAN = 0.01          # m, cemcd's default <d>
-STRESS_SCALE = 3000.0  # Pa
-DENSITY = 2600.0       # kg/m^3
-CONSTRUCTION_SOLVER = {"tol": 1e-3, "tol_max": 1e-1, "max_iter": 300}          # studies.py
-TEST_SOLVER = {"tol": 1e-5, "tol_max": 1e-3, "max_iter": 3000, "extrapolate": 200.0}  # studies.py
-COHESIONLESS_LAWS = {t: {"h": 0.0, "sigma_a": 0.0, "mu_r": 0.0} for t in ("construction", "initial", "residual")}
+# The studies' own numbers and case writer (the runs are the studies' steady shears, varied one setting at a time).
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from studies import (CONSTRUCTION_SOLVER, COHESIONLESS_LAWS, D_MEAN, DENSITY, STRESS_SCALE,  # noqa: E402
+                     TEST_SOLVER, to_toml)
 
 VARIANTS = {
     "base": {"step_fraction": 0.002, "solver": {}},
@@ -57,28 +55,6 @@ SHEARS = {
                  "gamma": {"base": 0.3, "loose": 0.3}},
 }
 CHECKPOINT_EVERY = 2000  # steps
-
-
-def toml_value(v):
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        r = repr(v)
-        return r if ("." in r or "e" in r) else r + ".0"
-    if isinstance(v, str):
-        return json.dumps(v)
-    raise TypeError(v)
-
-
-def to_toml(case, header):
-    out = [f"# {line}" for line in header.splitlines()]
-    for name, body in case.items():
-        for b in (body if isinstance(body, list) else [body]):
-            out += ["", f"[[{name}]]" if isinstance(body, list) else f"[{name}]"]
-            out += [f"{k} = {toml_value(v)}" for k, v in b.items()]
-    return "\n".join(out) + "\n"
 
 
 def confine_max_time(sigma):
