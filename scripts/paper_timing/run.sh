@@ -25,7 +25,7 @@ run() { # run NAME LIMIT
     "$exe" run "$out/$name.toml" --out "$out/$name" "${resume[@]}" >>"$out/$name.log" 2>&1
   fi
   local rc=$?
-  echo "$name: rc $rc after $(( $(date +%s) - t0 )) s wall (log $out/$name.log)" | tee -a "$out/timing.txt"
+  echo "$name: rc $rc after $(( $(date +%s) - t0 )) s wall (log $name.log beside this file)" | tee -a "$out/timing.txt"
   return $rc
 }
 run construct 0 || exit 1
