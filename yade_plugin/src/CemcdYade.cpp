@@ -61,6 +61,21 @@ namespace {
 		fail("bondRupture must be 'displacement' or 'plastic' (got '" + s + "')");
 	}
 
+	// The engine's solver attributes and O.dt into the core's settings (build and applyControls).
+	void copy_solver_attributes(const CemcdEngine& e, Real dt, cemcd::Settings& st)
+	{
+		st.step.dt            = dt;
+		st.step.verlet_margin = e.verletMargin;
+		st.solver.tol         = e.tol;
+		st.solver.tol_max     = e.tolMax;
+		st.solver.max_iter    = e.maxIter;
+		st.solver.check_every = e.checkEvery;
+		st.solver.relax       = e.relax;
+		st.solver.extrapolate = e.extrapolate;
+		st.solver.warm_start  = e.warmStart;
+		st.solver.threads     = e.threads;
+	}
+
 	// The protocol's three laws from the material (paper Table I).
 	cemcd::ProtocolLaws laws_of(const CemcdMat& m, Real stressScale, Real dMean)
 	{
@@ -240,19 +255,10 @@ void CemcdEngine::build()
 	def.kinetics.omega        = mat->omega;
 	def.kinetics.creation     = creation_from(bondCreation);
 	def.kinetics.rupture      = rupture_from(bondRupture);
-	def.step.dt               = scene->dt;
-	def.solver.tol            = tol;
-	def.solver.tol_max        = tolMax;
-	def.solver.max_iter       = maxIter;
-	def.solver.check_every    = checkEvery;
-	def.solver.relax          = relax;
-	def.solver.extrapolate    = extrapolate;
-	def.solver.warm_start     = warmStart;
-	def.solver.threads        = threads;
-	def.step.verlet_margin    = verletMargin;
 
 	try {
 		cemcd::Settings settings = cemcd::settings_of(def);
+		copy_solver_attributes(*this, scene->dt, settings);
 		cemcd::set_solver_settings(settings, solverSettings);
 		cemcd::set_settings(def, settings);
 		m.world = std::make_unique<cemcd::World>(def);
@@ -340,16 +346,7 @@ void CemcdEngine::applyControls()
 
 	const cemcd::Settings now = cemcd::settings_of(s);
 	cemcd::Settings       st  = now;
-	st.step.dt                = scene->dt;
-	st.solver.tol             = tol;
-	st.solver.tol_max         = tolMax;
-	st.solver.max_iter        = maxIter;
-	st.solver.check_every     = checkEvery;
-	st.solver.relax           = relax;
-	st.solver.extrapolate     = extrapolate;
-	st.solver.warm_start      = warmStart;
-	st.solver.threads         = threads;
-	st.step.verlet_margin     = verletMargin;
+	copy_solver_attributes(*this, scene->dt, st);
 	if (!(st.step.dt > 0)) fail("O.dt must be > 0");
 	try {
 		cemcd::set_solver_settings(st, solverSettings);
