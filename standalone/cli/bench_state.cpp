@@ -346,12 +346,12 @@ int run_bench_state(const BenchStateOptions& o) {
   Settings settings = settings_of(state);
   if (!o.method.empty()) {
     bool found = false;
-    for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs})
+    for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs, SolverMethod::Admm})
       if (o.method == method_name(m)) {
         settings.solver.method = m;
         found = true;
       }
-    if (!found) throw InputError("--method", "got '" + o.method + "', expected nlgs, nlgs_proximal or newton");
+    if (!found) throw InputError("--method", "got '" + o.method + "', expected nlgs, nlgs_proximal, newton or admm");
   }
   settings = with_overrides(settings, o.sets);
   if (o.make_reference) return make_reference(dir, state, settings, o);

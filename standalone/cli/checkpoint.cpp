@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -76,7 +77,8 @@ std::uint64_t case_hash(const std::string& text) {
 
 std::uint32_t oldest_version_for(const WorldState& world, const RunBook& book) {
   const bool breaks = book.stage_breaks.total() != 0 || !book.shear_breaks.empty() || !book.shear_start_fabric.empty();
-  return breaks ? kCheckpointVersion : oldest_state_version(world);
+  const std::uint32_t v = oldest_state_version(world);
+  return breaks ? std::max(v, kStateVersionWithBreaks) : v;
 }
 
 std::string encode_checkpoint(std::uint64_t hash, const WorldState& world, const RunBook& book) {

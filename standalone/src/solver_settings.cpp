@@ -111,6 +111,18 @@ std::vector<SolverSettingSpec> make_specs() {
               "newton: proximal sweeps before the first Newton step", 9, &SolverSettings::newton_sweeps),
       integer("newton_max_solves", "solves", sb::newton_max_solves, "a number of solves",
               "newton: linear solves per step at most", 9, &SolverSettings::newton_max_solves),
+      number("admm_penalty", "dimensionless", sb::admm_penalty, "a penalty ratio",
+             "admm: the penalty of a contact's row, x its Delassus diagonal W_jj (docs/solver.md)", 11,
+             &SolverSettings::admm_penalty),
+      number("admm_relaxation", "dimensionless", sb::admm_relaxation, "a relaxation factor",
+             "admm: over-relaxation of the z-step; 1: none", 11, &SolverSettings::admm_relaxation),
+      integer("admm_adapt_every", "iterations", sb::admm_adapt_every, "a number of iterations",
+              "admm: iterations between two adaptations of the penalty (residual balancing); 0: fixed", 11,
+              &SolverSettings::admm_adapt_every),
+      integer("admm_iterations", "iterations", sb::admm_iterations, "a number of iterations",
+              "admm: ADMM iterations at most (fewer if tol / tol_max are met); proximal sweeps polish after "
+              "them, to tol / tol_max or max_iter in all",
+              11, &SolverSettings::admm_iterations),
   };
 }
 
@@ -135,7 +147,8 @@ std::string num(double v) {
 }
 
 bool valid_method(SolverMethod m) {
-  return m == SolverMethod::Nlgs || m == SolverMethod::ProximalNlgs || m == SolverMethod::Newton;
+  return m == SolverMethod::Nlgs || m == SolverMethod::ProximalNlgs || m == SolverMethod::Newton ||
+         m == SolverMethod::Admm;
 }
 
 }  // namespace
@@ -174,7 +187,8 @@ const SolverSettingSpec* find_solver_setting(std::string_view key) {
 }
 
 std::vector<std::string> solver_method_names() {
-  return {method_name(SolverMethod::Nlgs), method_name(SolverMethod::Newton), method_name(SolverMethod::ProximalNlgs)};
+  return {method_name(SolverMethod::Nlgs), method_name(SolverMethod::Newton), method_name(SolverMethod::ProximalNlgs),
+          method_name(SolverMethod::Admm)};
 }
 
 void check_solver_settings(const Settings& s) {
@@ -218,7 +232,7 @@ void set_solver_setting(Settings& s, std::string_view key, std::string_view text
       return;
     }
     case T::Method:
-      for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs})
+      for (SolverMethod m : {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs, SolverMethod::Admm})
         if (t == method_name(m)) {
           s.solver.method = m;
           return;

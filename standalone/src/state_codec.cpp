@@ -1,6 +1,7 @@
 // The field lists of the core's state (cemcd/state_codec.hpp).
 #include "cemcd/state_codec.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -20,7 +21,7 @@ static_assert(sizeof(ContactLaw) == 32);
 static_assert(sizeof(BondKinetics) == 24);
 static_assert(sizeof(StepSettings) == 16);
 static_assert(sizeof(BondSettings) == 8);
-static_assert(sizeof(SolverSettings) == 80);
+static_assert(sizeof(SolverSettings) == 104);
 static_assert(sizeof(SolverBody) == 56);
 static_assert(sizeof(ExternalLoad) == 32);
 static_assert(sizeof(Disks) == 8 * sizeof(std::vector<double>));
@@ -121,7 +122,8 @@ std::uint32_t oldest_state_version(const Settings& settings) {
 }
 
 std::uint32_t oldest_state_version(const WorldState& state) {
-  return state.last_breaks.empty() ? oldest_state_version(settings_of(state)) : kStateVersion;
+  const std::uint32_t v = oldest_state_version(settings_of(state));
+  return state.last_breaks.empty() ? v : std::max(v, kStateVersionWithBreaks);
 }
 
 std::string encode_world_state(const WorldState& state, std::uint32_t version) {

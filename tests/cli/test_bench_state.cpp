@@ -132,3 +132,27 @@ TEST(cli_bench_state, BadOptionsAreRefusedWithOneLine) {
   EXPECT_EQ(bad_method.status, 2);
   EXPECT_NE(bad_method.err.find("--method"), std::string::npos) << bad_method.err;
 }
+
+TEST(cli_bench_state, AdmmAtItsDefaultsReachesTheCommittedReferencesWhereSweepsDoNot) {
+  // The 400-disk cemented fixtures and their committed references
+  // (reference/solver/README.md): solver.method = admm at its default
+  // settings, with a budget of 6,000 iterations, ends within 1e-3 of the
+  // reference's velocities; the NLGS on the same problem (nlgs_proximal)
+  // with 6,000 sweeps is still more than 1e-2 away (docs/solver.md).
+  for (const char* name : {"cem_peak_400", "cem_break_400"}) {
+    SCOPED_TRACE(name);
+    TempDir tmp;
+    const fs::path fixture = fs::path(CEMCD_SOURCE_DIR) / "reference/solver/fixtures" / name;
+    const std::vector<std::string> budget = {"--set", "solver.tol=1e-9", "--set", "solver.tol_max=1e-7",
+                                             "--set", "solver.max_iter=6000"};
+    std::vector<std::string> admm = {"--method", "admm"};
+    admm.insert(admm.end(), budget.begin(), budget.end());
+    std::vector<std::string> sweeps = {"--method", "nlgs_proximal"};
+    sweeps.insert(sweeps.end(), budget.begin(), budget.end());
+    const nlohmann::json a = bench(fixture, tmp, admm);
+    const nlohmann::json s = bench(fixture, tmp, sweeps);
+    EXPECT_LE(a["velocity_error"].get<double>(), 1e-3);
+    EXPECT_GT(s["velocity_error"].get<double>(), 1e-2);
+    EXPECT_LE(a["residual"].get<double>(), s["residual"].get<double>());
+  }
+}

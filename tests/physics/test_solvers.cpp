@@ -17,7 +17,8 @@ using namespace cemcd::test;
 
 namespace {
 
-const SolverMethod kMethods[] = {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs};
+const SolverMethod kMethods[] = {SolverMethod::Nlgs, SolverMethod::Newton, SolverMethod::ProximalNlgs,
+                                 SolverMethod::Admm};
 
 SolverSettings tight(SolverMethod method) {
   SolverSettings s = base_def().solver;

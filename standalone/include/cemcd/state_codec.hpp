@@ -8,7 +8,8 @@
 // Versions (the checkpoint's format versions; older ones read as the
 // default of what they lack): 4: the 64-byte Contact; 5: solver.extrapolate;
 // 6: solver.threads; 7: BondKinetics::rupture; 8: solver.warm_start; 9:
-// solver.method and the other methods' settings; 10: WorldState::last_breaks.
+// solver.method and the other methods' settings; 10: WorldState::last_breaks;
+// 11: solver.admm_penalty and solver.admm_relaxation.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +21,9 @@
 
 namespace cemcd {
 
-inline constexpr std::uint32_t kStateVersion = 10;
+inline constexpr std::uint32_t kStateVersion = 11;
+// The oldest version that holds a step's bond ruptures (and the run book's).
+inline constexpr std::uint32_t kStateVersionWithBreaks = 10;
 inline constexpr std::uint32_t kOldestStateVersion = 4;
 // A state with solver.warm_start = 1 is written as version 7: the bytes
 // cemcd wrote before version 8, so that a sample remade now has the hash a
@@ -29,7 +32,7 @@ inline constexpr std::uint32_t kStateVersionWithoutWarmStart = 7;
 
 // The oldest version that holds these settings (a setting newer than
 // version 7 at its default needs no newer version) and this state (no bond
-// ruptures of the last step: version 9 or older).
+// ruptures of the last step: version 9 or older; with them, 10 or newer).
 std::uint32_t oldest_state_version(const Settings& settings);
 std::uint32_t oldest_state_version(const WorldState& state);
 

@@ -87,6 +87,7 @@ enum class SolverMethod : std::uint8_t {
   Nlgs,      // nonlinear Gauss-Seidel sweeps until tol / tol_max (the paper's method)
   Newton,    // active-set Newton: NLGS sweeps guess the statuses, a sparse LDL^T solve does the rest
   ProximalNlgs,  // NLGS sweeps on the proximal problem, to tol / tol_max on its natural-map residual
+  Admm,      // ADMM on the proximal problem with a sparse LDL^T of the velocity system, to tol / tol_max
 };
 
 // The settings of a case's [solver] table come in three groups, by the part
@@ -145,6 +146,15 @@ struct SolverSettings {
   double proximal_stiffness = 1e6;
   int newton_sweeps = 2;      // newton: NLGS sweeps before each status guess, sweeps
   int newton_max_solves = 40; // newton: linear solves per step at most, solves
+  // admm (src/solver/admm.hpp): the starting penalty R = admm_penalty x W_jj
+  // per row, adapted every admm_adapt_every iterations (0: fixed) by residual
+  // balancing; the z-step over-relaxed by admm_relaxation. Measured on the
+  // fixtures (docs/solver.md): 1e-3 suits the cemented ones, the cohesionless
+  // ones move to ~3e-2. Dimensionless; iterations.
+  double admm_penalty = 1e-3;
+  double admm_relaxation = 1.6;  // in [1, 1.9]; 1: none
+  int admm_adapt_every = 20;
+  int admm_iterations = 2000;    // admm: ADMM iterations at most, before the proximal sweeps that polish
 };
 inline constexpr int kMaxSolverThreads = 64;  // bound of SolverSettings::threads
 
@@ -178,6 +188,10 @@ inline constexpr Interval velocity_tol = positive();
 inline constexpr Interval proximal_stiffness = at_least(1.0);  // 1: W doubled
 inline constexpr Interval newton_sweeps = at_least(0);      // sweeps
 inline constexpr Interval newton_max_solves = at_least(1);  // solves
+inline constexpr Interval admm_penalty = positive();
+inline constexpr Interval admm_relaxation = between(1.0, 1.9);
+inline constexpr Interval admm_adapt_every = non_negative();  // iterations
+inline constexpr Interval admm_iterations = non_negative();   // iterations
 }  // namespace solver_bounds
 
 // The names of solver.method, in SolverMethod order.
@@ -186,6 +200,7 @@ inline const char* method_name(SolverMethod m) {
     case SolverMethod::Nlgs: return "nlgs";
     case SolverMethod::Newton: return "newton";
     case SolverMethod::ProximalNlgs: return "nlgs_proximal";
+    case SolverMethod::Admm: return "admm";
   }
   return "?";
 }

@@ -11,146 +11,15 @@
 namespace cemcd::detail {
 namespace {
 
-// The three rows (n, t, r) of H for one contact over its 6 local slots
-// (a: vx, vy, w; b: vx, vy, w); see constraints.hpp for the frame.
-struct Rows {
-  double h[3][6];
-};
-Rows rows_of(const Constraint& c, const SolverBody& A, const SolverBody& B) {
-  const double nx = c.nx, ny = c.ny;
-  return {{{-nx, -ny, 0.0, nx, ny, 0.0},
-           {ny, -nx, -A.r, -ny, nx, -B.r},
-           {0.0, 0.0, 1.0, 0.0, 0.0, -1.0}}};
-}
-
-// Global dof of each local slot of contact c (-1: none).
-void slot_dofs(const NewtonScratch& m, const Constraint& c, int g[6]) {
-  const std::int32_t body[2] = {c.a, c.b};
-  for (int side = 0; side < 2; ++side) {
-    const std::int32_t first = m.first_dof[body[side]];
-    const int n = m.n_dof[body[side]];
-    for (int q = 0; q < 3; ++q) g[3 * side + q] = -1;
-    if (n == 3) {
-      for (int q = 0; q < 3; ++q) g[3 * side + q] = first + q;
-    } else if (n == 1) {
-      g[3 * side + 1] = first;  // a wall moves along y only
-    }
-  }
-}
-
-// The degrees of freedom of the solver bodies; true if they differ from the scratch's.
-bool update_dofs(NewtonScratch& m, const std::vector<SolverBody>& bodies, std::size_t n_disks) {
-  bool changed = m.first_dof.size() != bodies.size();
-  m.first_dof.resize(bodies.size());
-  m.n_dof.resize(bodies.size());
-  int next = 0;
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const SolverBody& b = bodies[k];
-    const int n = k < n_disks ? (b.imx > 0.0 ? 3 : 0) : (b.imy > 0.0 ? 1 : 0);  // walls: the top one's y
-    const std::int32_t first = n > 0 ? next : -1;
-    changed = changed || m.first_dof[k] != first || m.n_dof[k] != n;
-    m.first_dof[k] = first;
-    m.n_dof[k] = static_cast<std::uint8_t>(n);
-    next += n;
-  }
-  changed = changed || m.dofs != next;
-  m.dofs = next;
-  return changed;
-}
-
-std::int64_t pair_key(const Constraint& c) {
-  return c.a < 0 ? -1 : (static_cast<std::int64_t>(c.a) << 32) | static_cast<std::uint32_t>(c.b);
-}
-
-// The index of K's stored entry (row, col), row >= col.
-std::int32_t value_index(const NewtonScratch::Matrix& K, int row, int col) {
-  const int* inner = K.innerIndexPtr();
-  const int* b = inner + K.outerIndexPtr()[col];
-  const int* e = inner + K.outerIndexPtr()[col + 1];
-  const int* it = std::lower_bound(b, e, row);
-  return (it != e && *it == row) ? static_cast<std::int32_t>(it - inner) : -1;
-}
-
-// Pattern and symbolic factorization: every contact in the solve couples its
-// bodies' dofs, whatever its rows' state (which only changes values).
-void analyze(NewtonScratch& m, const std::vector<Constraint>& cs) {
-  std::vector<Eigen::Triplet<double, int>> t;
-  t.reserve(static_cast<std::size_t>(m.dofs) + 21 * cs.size());
-  for (int d = 0; d < m.dofs; ++d) t.emplace_back(d, d, 1.0);
-  m.pairs.resize(cs.size());
-  for (std::size_t k = 0; k < cs.size(); ++k) {
-    const Constraint& c = cs[k];
-    m.pairs[k] = pair_key(c);
-    if (c.a < 0) continue;
-    int g[6];
-    slot_dofs(m, c, g);
-    for (int p = 0; p < 6; ++p)
-      for (int q = p; q < 6; ++q)
-        if (g[p] >= 0 && g[q] >= 0) t.emplace_back(std::max(g[p], g[q]), std::min(g[p], g[q]), 1.0);
-  }
-  m.K.resize(m.dofs, m.dofs);
-  m.K.setFromTriplets(t.begin(), t.end());
-  m.K.makeCompressed();
-  m.slot.assign(21 * cs.size(), -1);
-  for (std::size_t k = 0; k < cs.size(); ++k) {
-    const Constraint& c = cs[k];
-    if (c.a < 0) continue;
-    int g[6];
-    slot_dofs(m, c, g);
-    int s = 0;
-    for (int p = 0; p < 6; ++p)
-      for (int q = p; q < 6; ++q, ++s)
-        if (g[p] >= 0 && g[q] >= 0) m.slot[21 * k + s] = value_index(m.K, std::max(g[p], g[q]), std::min(g[p], g[q]));
-  }
-  m.diag_slot.resize(m.dofs);
-  for (int d = 0; d < m.dofs; ++d) m.diag_slot[d] = value_index(m.K, d, d);
-  m.ldlt.analyzePattern(m.K);
-  m.analyzed = true;
-  m.factorized = false;
-}
-
-void dof_masses(NewtonScratch& m, const std::vector<SolverBody>& bodies) {
-  m.dof_mass.assign(m.dofs, 0.0);
-  for (std::size_t k = 0; k < bodies.size(); ++k) {
-    const std::int32_t f = m.first_dof[k];
-    if (f < 0) continue;
-    const SolverBody& b = bodies[k];
-    if (m.n_dof[k] == 3) {
-      m.dof_mass[f] = 1.0 / b.imx;
-      m.dof_mass[f + 1] = 1.0 / b.imy;
-      m.dof_mass[f + 2] = 1.0 / b.iI;
-    } else {
-      m.dof_mass[f] = 1.0 / b.imy;
-    }
-  }
-}
-
 // K = M + sum over the free rows of D_j h_j h_j^T (D_j = 1 / Gamma_jj), factorized.
 bool factorize(NewtonScratch& m, const SolveInput& in) {
-  const std::vector<SolverBody>& bodies = in.s.disks.solver;
   const std::vector<double>& gamma = in.scratch.proximal.gamma;
-  double* val = m.K.valuePtr();
-  std::fill(val, val + m.K.nonZeros(), 0.0);
-  for (int d = 0; d < m.dofs; ++d) val[m.diag_slot[d]] += m.dof_mass[d];
-  for (std::size_t k = 0; k < in.cs.size(); ++k) {
-    const Constraint& c = in.cs[k];
-    if (c.a < 0) continue;
-    const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
-    const std::int32_t* slot = &m.slot[21 * k];
-    for (int j = 0; j < 3; ++j) {
-      if (!m.free[3 * k + j]) continue;
-      const double D = 1.0 / gamma[3 * k + j];
-      const double* h = R.h[j];
-      int s = 0;
-      for (int p = 0; p < 6; ++p)
-        for (int q = p; q < 6; ++q, ++s)
-          if (slot[s] >= 0) val[slot[s]] += D * h[p] * h[q];
-    }
-  }
-  m.ldlt.factorize(m.K);
-  m.factorized = m.ldlt.info() == Eigen::Success;
+  m.weight.assign(m.free.size(), 0.0);
+  for (std::size_t j = 0; j < m.free.size(); ++j)
+    if (m.free[j]) m.weight[j] = 1.0 / gamma[j];
+  const bool ok = velocity_system_factorize(m.sys, in.cs, in.s.disks.solver, m.weight);
   m.free_factored = m.free;
-  return m.factorized;
+  return ok;
 }
 
 // The box of this Tresca problem, per row: [lo, hi] (hi = +inf for the normal).
@@ -233,7 +102,9 @@ void gather_impulses(const std::vector<Contact>& contacts, std::vector<double>& 
     for (int q = 0; q < 3; ++q) p[3 * k + q] = contacts[k].impulse[q];
 }
 
-// The report's status counts from the final impulses and their boxes.
+}  // namespace
+
+// solver.hpp
 void count_statuses(const SolveInput& in, StepReport& rep) {
   for (std::size_t k = 0; k < in.cs.size(); ++k) {
     if (in.cs[k].a < 0) continue;
@@ -252,14 +123,10 @@ void count_statuses(const SolveInput& in, StepReport& rep) {
   }
 }
 
-}  // namespace
-
 std::size_t NewtonScratch::bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  // K and its factor: values and indices (Eigen keeps no capacity beyond them).
-  const std::size_t k_bytes = static_cast<std::size_t>(K.nonZeros()) * (sizeof(double) + sizeof(int));
-  return b(first_dof) + b(n_dof) + b(dof_mass) + b(pairs) + b(slot) + b(diag_slot) + b(free) + b(free_factored) +
-         b(rhs) + b(dv) + b(g) + b(q) + b(d) + b(S_bar) + b(p_start) + b(v_start) + 3 * k_bytes;
+  return sys.bytes() + b(free) + b(free_factored) + b(weight) + b(rhs) + b(dv) + b(g) + b(q) + b(d) + b(S_bar) +
+         b(p_start) + b(v_start);
 }
 
 StepReport solve_newton(const SolveInput& in) {
@@ -279,16 +146,12 @@ StepReport solve_newton(const SolveInput& in) {
   const std::size_t nc = in.cs.size();
 
   // The pattern follows the contact list and the bodies' degrees of freedom.
-  bool repattern = update_dofs(m, bodies, s.disks.size()) || !m.analyzed || m.pairs.size() != nc;
-  for (std::size_t k = 0; !repattern && k < nc; ++k) repattern = m.pairs[k] != pair_key(in.cs[k]);
-  if (repattern) analyze(m, in.cs);
-  dof_masses(m, bodies);
+  velocity_system_begin(m.sys, in.cs, bodies, s.disks.size());
   ProximalProblem& prox = in.scratch.proximal;
   proximal_begin(prox, in.cs, bodies, st.proximal_stiffness);
-  m.rhs.assign(m.dofs, 0.0);
-  m.dv.assign(m.dofs, 0.0);
+  m.rhs.assign(m.sys.dofs, 0.0);
+  m.dv.assign(m.sys.dofs, 0.0);
   m.free.assign(3 * nc, 0);
-  m.factorized = false;
   // q: the local velocities at the free velocities (the objective's linear term).
   m.q.assign(3 * nc, 0.0);
   for (std::size_t k = 0; k < nc; ++k)
@@ -385,29 +248,20 @@ StepReport solve_newton(const SolveInput& in) {
         if (inner == 0) change = 0.0;  // ... where the last one ended: no step was needed
         break;
       }
-      if (!m.factorized || m.free != m.free_factored) {
+      if (!m.sys.factorized || m.free != m.free_factored) {
         ++rep.factorizations;
         if (!factorize(m, in)) break;
       }
       // Newton on the free rows: (M + H_F^T D_F H_F) dv = -H_F^T D_F g_F,
       // d_F = -D_F (g_F + H_F dv); the held rows do not move.
       std::fill(m.rhs.begin(), m.rhs.end(), 0.0);
-      for (std::size_t k = 0; k < nc; ++k) {
-        const Constraint& c = in.cs[k];
-        if (c.a < 0) continue;
-        const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
-        int g[6];
-        slot_dofs(m, c, g);
-        for (int j = 0; j < 3; ++j) {
-          if (!m.free[3 * k + j]) continue;
-          const double f = -m.g[3 * k + j] / prox.gamma[3 * k + j];
-          for (int p = 0; p < 6; ++p)
-            if (g[p] >= 0) m.rhs[g[p]] += R.h[j][p] * f;
-        }
-      }
-      Eigen::Map<const Eigen::VectorXd> rhs(m.rhs.data(), m.dofs);
-      Eigen::Map<Eigen::VectorXd> dv(m.dv.data(), m.dofs);
-      dv = m.ldlt.solve(rhs);
+      m.f.assign(3 * nc, 0.0);
+      for (std::size_t j = 0; j < 3 * nc; ++j)
+        if (m.free[j]) m.f[j] = -m.g[j] / prox.gamma[j];
+      add_rows_transposed(m.sys, in.cs, bodies, m.f, m.rhs);
+      Eigen::Map<const Eigen::VectorXd> rhs(m.rhs.data(), m.sys.dofs);
+      Eigen::Map<Eigen::VectorXd> dv(m.dv.data(), m.sys.dofs);
+      dv = m.sys.ldlt.solve(rhs);
       ++rep.solves;
       m.d.assign(3 * nc, 0.0);
       for (std::size_t k = 0; k < nc; ++k) {
@@ -415,7 +269,7 @@ StepReport solve_newton(const SolveInput& in) {
         if (c.a < 0) continue;
         const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
         int g[6];
-        slot_dofs(m, c, g);
+        slot_dofs(m.sys, c, g);
         for (int j = 0; j < 3; ++j) {
           if (!m.free[3 * k + j]) {
             // An (epsilon-)active row moves down its scaled gradient onto its bound (Bertsekas).

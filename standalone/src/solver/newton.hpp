@@ -29,32 +29,17 @@
 #include <cstdint>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
-
 #include "cemcd/state.hpp"
+#include "velocity_system.hpp"
 
 namespace cemcd::detail {
 
 struct NewtonScratch {
-  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-  // The pattern (rebuilt when the contacts' bodies change): degrees of
-  // freedom per solver body, the lower triangle of K, and where each
-  // contact's 6 x 6 block lands in K's values.
-  std::vector<std::int32_t> first_dof;  // per solver body; -1: none
-  std::vector<std::uint8_t> n_dof;      // per solver body: 0, 1 (top wall: y), 3 (disk)
-  std::vector<double> dof_mass;         // per dof: m, m, I or the wall's mass
-  int dofs = 0;
-  std::vector<std::int64_t> pairs;      // per contact: (a, b) at the analysis, -1 outside the solve
-  std::vector<std::int32_t> slot;       // per contact: 21 value indices (local upper triangle), -1: none
-  std::vector<std::int32_t> diag_slot;  // per dof
-  Matrix K;
-  Eigen::SimplicialLDLT<Matrix, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
-  bool analyzed = false;
-  bool factorized = false;
+  VelocitySystem sys;                   // K = M + H_F^T Gamma_F^-1 H_F and its factor
   std::vector<std::uint8_t> free, free_factored;  // per row (3 per contact): free this iteration / in the factor
+  std::vector<double> weight;           // per row: 1 / Gamma_jj on the free rows, 0 on the others
   std::vector<double> rhs, dv;          // per dof
-  std::vector<double> g, q, d;          // per row: gradient u~, local free velocity, Newton direction
+  std::vector<double> g, q, d, f;       // per row: gradient u~, local free velocity, Newton direction, H^T's weights
   std::vector<double> S_bar;            // per contact: the Tresca problem's S
   std::vector<double> p_start;          // per row: impulses at a line search's start
   std::vector<SolverBody> v_start;      // velocities at a line search's start

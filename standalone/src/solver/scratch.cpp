@@ -1,4 +1,5 @@
 // SolverScratch: what the methods keep between steps (solver.hpp).
+#include "admm.hpp"
 #include "newton.hpp"
 #include "solver.hpp"
 
@@ -10,7 +11,7 @@ SolverScratch::~SolverScratch() = default;
 std::size_t SolverScratch::bytes() const {
   return drift.x.capacity() * sizeof(double) + drift.d_prev.capacity() * sizeof(double) +
          nlgs_at_check.capacity() * sizeof(SolverBody) +
-         (newton ? newton->bytes() : 0);
+         (newton ? newton->bytes() : 0) + (admm ? admm->bytes() : 0);
 }
 
 }  // namespace cemcd::detail

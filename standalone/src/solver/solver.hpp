@@ -26,6 +26,7 @@
 namespace cemcd::detail {
 
 struct NewtonScratch;  // solver/newton.cpp: the sparse factorization kept between steps
+struct AdmmScratch;    // solver/admm.cpp: the same for admm
 
 // What a method keeps between steps (scratch: never saved; a resumed run
 // rebuilds it, so it must not change the bits of a step: see each method).
@@ -36,6 +37,7 @@ struct SolverScratch {
   std::vector<SolverBody> nlgs_at_check;     // nlgs: the velocities at its last convergence check
   ProximalProblem proximal;                  // newton, nlgs_proximal: this step's proximal problem
   std::unique_ptr<NewtonScratch> newton;     // newton
+  std::unique_ptr<AdmmScratch> admm;         // admm
   std::size_t bytes() const;
 };
 
@@ -61,11 +63,16 @@ struct SolveInput {
 StepReport solve_nlgs(const SolveInput& in);
 StepReport solve_newton(const SolveInput& in);
 StepReport solve_proximal_nlgs(const SolveInput& in);
+StepReport solve_admm(const SolveInput& in);
+
+// The report's status counts from the final impulses and their cones (newton, admm).
+void count_statuses(const SolveInput& in, StepReport& rep);
 
 inline StepReport solve(const SolveInput& in) {
   switch (in.s.solver.method) {
     case SolverMethod::Newton: return solve_newton(in);
     case SolverMethod::ProximalNlgs: return solve_proximal_nlgs(in);
+    case SolverMethod::Admm: return solve_admm(in);
     case SolverMethod::Nlgs: break;
   }
   return solve_nlgs(in);
