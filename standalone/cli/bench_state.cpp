@@ -181,9 +181,11 @@ nlohmann::ordered_json settings_json(const Settings& s) {
 // One measured step. `ref` may be null (no error columns).
 struct Measured {
   nlohmann::ordered_json records = nlohmann::ordered_json::array();
+  nlohmann::ordered_json trajectory = nlohmann::ordered_json::array();  // per step: work, CPU time
   StepReport report;
   double cpu_s = 0.0, wall_s = 0.0;  // the step, measuring excluded
   std::vector<SolverBody> bodies;    // the solution's velocities
+  std::vector<SolverBody> final_bodies;  // the velocities after the last of --state-steps
   Stress3 stress;
   NaturalMapResidual residual;
 };
@@ -221,10 +223,25 @@ Measured measure_step(const WorldState& state, const Settings& settings, const R
     excluded_cpu += cpu_now() - c;
     excluded_wall += wall_now() - t;
   };
-  SolveProgress latest;
   int solves_recorded = -1;
-  w.set_solve_observer([&](const SolveProgress& p) {
-    latest = p;
+  bool solved = false;
+  std::int64_t local_solves = 0;
+  w.set_solve_observer([&](const SolveProgress& p_in) {
+    SolveProgress p = p_in;
+    if (!p.solved) local_solves = p.local_solves;
+    p.local_solves = local_solves;
+    if (p.solved) {
+      // The solve's answer, before the step moves the disks and breaks bonds
+      // (a broken bond's law is not the one its impulse was solved for).
+      if (!solved) {
+        record(p, true);
+        out.residual = w.natural_map_residual();
+        out.bodies = w.state().disks.solver;
+        out.stress = stress_of(w);
+      }
+      solved = true;
+      return;
+    }
     // Every linear solve; sweeps at geometrically spaced counts.
     if (p.solves != solves_recorded || static_cast<double>(p.sweeps) >= next_record) {
       record(p, false);
@@ -236,16 +253,26 @@ Measured measure_step(const WorldState& state, const Settings& settings, const R
   out.cpu_s = cpu_now() - cpu0 - excluded_cpu;
   out.wall_s = wall_now() - wall0 - excluded_wall;
   w.set_solve_observer({});
-  SolveProgress last = latest;
-  last.estimate = out.report.velocity_estimate;
-  record(last, true);
   out.records.back()["cpu_s"] = out.cpu_s;
   out.records.back()["wall_s"] = out.wall_s;
-  // --steps: the trajectory goes on (unmeasured) from the measured step.
-  for (int k = 0; k < extra_steps; ++k) w.step();
-  out.bodies = w.state().disks.solver;
-  out.stress = stress_of(w);
-  out.residual = w.natural_map_residual();
+  // --state-steps: the trajectory goes on from the measured step; each step's work and CPU time.
+  auto step_row = [](const StepReport& r, double cpu) {
+    nlohmann::ordered_json row;
+    row["sweeps"] = r.iterations;
+    row["solves"] = r.solves;
+    row["factorizations"] = r.factorizations;
+    row["converged"] = r.converged;
+    row["residual"] = r.residual_qm;
+    row["cpu_s"] = cpu;
+    return row;
+  };
+  out.trajectory.push_back(step_row(out.report, out.cpu_s));
+  for (int k = 0; k < extra_steps; ++k) {
+    const double c = cpu_now();
+    const StepReport r = w.step();
+    out.trajectory.push_back(step_row(r, cpu_now() - c));
+  }
+  out.final_bodies = w.state().disks.solver;
   return out;
 }
 
@@ -374,10 +401,21 @@ int run_bench_state(const BenchStateOptions& o) {
   }
   j["residual"] = m.residual.rms;
   j["records"] = m.records;
+  if (o.steps > 1) {
+    j["trajectory"] = m.trajectory;
+    double cpu = 0.0;
+    int unconverged = 0;
+    for (const auto& r : m.trajectory) {
+      cpu += r["cpu_s"].get<double>();
+      unconverged += r["converged"].get<bool>() ? 0 : 1;
+    }
+    j["trajectory_cpu_s"] = cpu;
+    j["trajectory_unconverged"] = unconverged;
+  }
   if (o.dump_velocities) {
     nlohmann::ordered_json v = nlohmann::ordered_json::array();
-    for (std::size_t k = 0; k < m.bodies.size(); ++k) {
-      const SolverBody& b = m.bodies[k];
+    for (std::size_t k = 0; k < m.final_bodies.size(); ++k) {
+      const SolverBody& b = m.final_bodies[k];
       nlohmann::ordered_json row = {b.vx, b.vy, b.w, b.imx, b.imy, b.iI, b.r};
       if (ref) row.insert(row.end(), {ref->bodies[k].vx, ref->bodies[k].vy, ref->bodies[k].w});
       v.push_back(row);

@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
       "work-precision benchmark: one step from DIR/state.bin (or checkpoint.bin), measured against "
       "DIR/reference.bin after every sweep and solve");
   disks_option->excludes(state_option);
-  bench->add_option("--method", state_options.method, "--state: solver.method (nlgs | nlgs_proximal | newton)")
+  bench->add_option("--method", state_options.method, "--state: solver.method (nlgs | nlgs_proximal | newton | admm)")
       ->needs(state_option);
   bench->add_option("--set", state_options.sets, "--state: override a solver setting, solver.KEY=VALUE (repeatable)")
       ->needs(state_option);
@@ -146,6 +146,16 @@ int main(int argc, char** argv) {
   bench->add_flag("--force-reference", state_options.force_reference,
                   "--make-reference: write the reference even if the checks fail (reference.json says so)");
   bench->add_flag("--reference-records", state_options.keep_records, "--make-reference: print both solves' records");
+  bench->add_option("--perturb", state_options.perturb,
+                    "--state: first move every free disk by this fraction of its radius, in a pseudo-random "
+                    "direction (how much the step's solution depends on its data)")
+      ->check(CLI::Range(0.0, 1e-2));
+  bench->add_option("--state-steps", state_options.steps,
+                    "--state: steps run from the state; the first is measured against the reference, every step's "
+                    "work and CPU time go to \"trajectory\" (a real run's cost per step)")
+      ->check(CLI::Range(1, 1000000));
+  bench->add_flag("--dump-velocities", state_options.dump_velocities,
+                  "--state: print every solver body's velocities beside the reference's (JSON)");
   bench->add_option("--record-ratio", state_options.record_ratio,
                     "--state: records at sweep counts growing by this ratio (and after every solve)")
       ->check(CLI::Range(1.0, 1e9));

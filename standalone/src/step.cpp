@@ -45,6 +45,15 @@ StepReport World::step() {
   // 5. solve, by solver.method (solver/solver.hpp)
   const detail::SolveInput input{s, m.constraints, passes, m.free_bodies, n_active, m.solver, &m.observer};
   StepReport rep = detail::solve(input);
+  if (m.observer) {
+    SolveProgress done;
+    done.sweeps = rep.iterations;
+    done.solves = rep.solves;
+    done.factorizations = rep.factorizations;
+    done.estimate = rep.velocity_estimate;
+    done.solved = true;
+    m.observer(done);
+  }
   if (!rep.converged) ++s.counters.unconverged_steps;
   rep.n_constraints = static_cast<int>(n_active);
 

@@ -200,13 +200,17 @@ TEST(cli_case_file, SolverKeysAndTheCoreAgreeAtEveryBound) {
       {"warm_start", {CEMCD_FIELD(double, solver, warm_start), sb::warm_start}},
       {"verlet_margin", {CEMCD_FIELD(double, step, verlet_margin), step_bounds::verlet_margin}},
       {"velocity_tol", {CEMCD_FIELD(double, solver, velocity_tol), sb::velocity_tol}},
-      {"proximal_stiffness", {CEMCD_FIELD(double, solver, proximal_stiffness), sb::proximal_stiffness}}};
+      {"proximal_stiffness", {CEMCD_FIELD(double, solver, proximal_stiffness), sb::proximal_stiffness}},
+      {"admm_penalty", {CEMCD_FIELD(double, solver, admm_penalty), sb::admm_penalty}},
+      {"admm_relaxation", {CEMCD_FIELD(double, solver, admm_relaxation), sb::admm_relaxation}}};
   const std::map<std::string, std::pair<Int, Interval>> integers = {
       {"max_iter", {CEMCD_FIELD(int, solver, max_iter), sb::max_iter}},
       {"check_every", {CEMCD_FIELD(int, solver, check_every), sb::check_every}},
       {"threads", {CEMCD_FIELD(int, solver, threads), sb::threads}},
       {"newton_sweeps", {CEMCD_FIELD(int, solver, newton_sweeps), sb::newton_sweeps}},
-      {"newton_max_solves", {CEMCD_FIELD(int, solver, newton_max_solves), sb::newton_max_solves}}};
+      {"newton_max_solves", {CEMCD_FIELD(int, solver, newton_max_solves), sb::newton_max_solves}},
+      {"admm_adapt_every", {CEMCD_FIELD(int, solver, admm_adapt_every), sb::admm_adapt_every}},
+      {"admm_iterations", {CEMCD_FIELD(int, solver, admm_iterations), sb::admm_iterations}}};
 #undef CEMCD_FIELD
   std::vector<const cli::KeySpec*> keys;
   for (const cli::KeySpec* k : cli::KeyRegistry::get().keys_of("solver")) {

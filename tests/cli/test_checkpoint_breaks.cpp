@@ -28,7 +28,8 @@ TEST(cli_checkpoint_breaks, RupturesAndFabricNeedVersion10AndReadBackAsSaved) {
   WorldState s = small_state();
   const std::string plain = cli::encode_checkpoint(7, s, cli::RunBook{});
   EXPECT_LE(static_cast<unsigned char>(plain[8]), cli::kVersionWithoutBreaks);
-  EXPECT_EQ(cli::kCheckpointVersion, 10u);
+  EXPECT_EQ(kStateVersionWithBreaks, 10u);
+  EXPECT_EQ(cli::kCheckpointVersion, 11u);
 
   BondBreak b;
   b.x = 0.0125;
@@ -44,7 +45,7 @@ TEST(cli_checkpoint_breaks, RupturesAndFabricNeedVersion10AndReadBackAsSaved) {
                        {0.75f, static_cast<std::uint8_t>(BreakCause::Rolling)}};
   book.shear_start_fabric = "{\"sectors\":18}";
   const std::string v10 = cli::encode_checkpoint(7, s, book);
-  EXPECT_EQ(static_cast<unsigned char>(v10[8]), cli::kCheckpointVersion);
+  EXPECT_EQ(static_cast<unsigned char>(v10[8]), kStateVersionWithBreaks);  // the admm settings at their defaults
   const cli::Checkpoint c = cli::decode_checkpoint(v10);
   ASSERT_EQ(c.world.last_breaks.size(), 1u);
   EXPECT_EQ(c.world.last_breaks[0].x, 0.0125);
@@ -58,6 +59,11 @@ TEST(cli_checkpoint_breaks, RupturesAndFabricNeedVersion10AndReadBackAsSaved) {
   ASSERT_EQ(c.book.shear_breaks.size(), 2u);
   EXPECT_EQ(c.book.shear_breaks[1].height, 0.75f);
   EXPECT_EQ(c.book.shear_breaks[1].cause, static_cast<std::uint8_t>(BreakCause::Rolling));
+  // A non-default setting of version 11 needs version 11, and reads back.
+  s.solver.admm_penalty = 0.02;
+  const std::string v11 = cli::encode_checkpoint(7, s, book);
+  EXPECT_EQ(static_cast<unsigned char>(v11[8]), 11u);
+  EXPECT_EQ(cli::decode_checkpoint(v11).world.solver.admm_penalty, 0.02);
   EXPECT_EQ(c.book.shear_start_fabric, "{\"sectors\":18}");
   // Saved again, the same bytes.
   EXPECT_EQ(cli::encode_checkpoint(7, c.world, c.book), v10);

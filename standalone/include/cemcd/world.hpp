@@ -49,6 +49,7 @@ struct SolveProgress {
   int factorizations = 0;       // sparse factorizations
   std::int64_t local_solves = 0;// contact updates and local classifications
   double estimate = std::numeric_limits<double>::quiet_NaN();  // the solver's own error estimate
+  bool solved = false;          // the solve has ended: the impulses and velocities are its answer (once a step)
 };
 
 // A contact as reported to the outside (contacts.csv).

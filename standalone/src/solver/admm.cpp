@@ -76,7 +76,14 @@ StepReport solve_admm(const SolveInput& in) {
     for (int j = 0; j < 3; ++j) z[j] = contacts[k].impulse[j];
     project_cone(z, &m.R[3 * k], bounds[k].fa, bounds[k].mu, bounds[k].mur, roll[k]);
   }
-  if (!velocity_system_factorize(m.sys, in.cs, bodies, m.D)) return rep;
+  std::vector<ConeMetric> metric(nc);
+  auto update_metrics = [&] {
+    for (std::size_t k = 0; k < nc; ++k)
+      if (in.cs[k].a >= 0)
+        metric[k] = cone_metric(&m.R[3 * k], bounds[k].fa, bounds[k].mu, bounds[k].mur, roll[k]);
+  };
+  update_metrics();
+  if (!velocity_system_factorize(m.sys, in.cs, m.D)) return rep;
   ++rep.factorizations;
   for (std::size_t k = 0; k < nc; ++k) {
     const Constraint& c = in.cs[k];
@@ -117,12 +124,12 @@ StepReport solve_admm(const SolveInput& in) {
       m.f[i] = m.D[i] * m.c[i];
     }
     std::fill(m.rhs.begin(), m.rhs.end(), 0.0);
-    add_rows_transposed(m.sys, in.cs, bodies, m.f, m.rhs);
+    add_rows_transposed(m.sys, in.cs, m.f, m.rhs);
     Eigen::Map<const Eigen::VectorXd> rhs(m.rhs.data(), m.sys.dofs);
     Eigen::Map<Eigen::VectorXd> dv(m.dv.data(), m.sys.dofs);
     dv = m.sys.ldlt.solve(rhs);
     ++rep.solves;
-    rows_times(m.sys, in.cs, bodies, m.dv, m.hdv);
+    rows_times(m.sys, in.cs, m.dv, m.hdv);
     // Shift, z-step and y-step, contact by contact.
     for (std::size_t k = 0; k < nc; ++k) {
       if (in.cs[k].a < 0) continue;
@@ -141,7 +148,7 @@ StepReport solve_admm(const SolveInput& in) {
       }
       m.shift[k] = bounds[k].mu * std::abs(u_t) + (roll[k] ? bounds[k].mur * std::abs(u_r) : 0.0);
       double zn[3] = {x[0], x[1], x[2]};
-      project_cone(zn, &m.R[3 * k], bounds[k].fa, bounds[k].mu, bounds[k].mur, roll[k]);
+      project_cone(zn, metric[k]);
       for (int j = 0; j < 3; ++j) {
         const std::size_t i = 3 * k + j;
         if (m.D[i] == 0.0) continue;
@@ -172,7 +179,8 @@ StepReport solve_admm(const SolveInput& in) {
           m.y[i] /= tau;
           m.D[i] = 1.0 / (m.R[i] + prox.gamma[i]);
         }
-        if (!velocity_system_factorize(m.sys, in.cs, bodies, m.D)) break;
+        update_metrics();
+        if (!velocity_system_factorize(m.sys, in.cs, m.D)) break;
         ++rep.factorizations;
         progress.factorizations = rep.factorizations;
       }

@@ -53,23 +53,39 @@ void project_pyramid(double& s, double& t, double& r, double a, double b) {
 
 }  // namespace
 
-void project_cone(double x[3], const double R[3], double fa, double mu, double mur, bool roll) {
+ConeMetric cone_metric(const double R[3], double fa, double mu, double mur, bool roll) {
   // In the scaled coordinates sqrt(R) x the metric is Euclidean and the cone's slopes scale.
-  const double gn = std::sqrt(R[0]), gt = std::sqrt(R[1]);
-  double s = gn * (x[0] + fa), t = gt * x[1];
-  if (!roll) {
-    project_wedge(s, t, mu * gt / gn);
-    x[0] = s / gn - fa;
-    x[1] = t / gt;
+  ConeMetric c;
+  c.fa = fa;
+  c.roll = roll;
+  c.gn = std::sqrt(R[0]);
+  c.gt = std::sqrt(R[1]);
+  c.gr = roll ? std::sqrt(R[2]) : 1.0;
+  c.a = mu * c.gt / c.gn;
+  c.b = roll ? mur * c.gr / c.gn : 0.0;
+  return c;
+}
+
+void project_cone(double x[3], const ConeMetric& c) {
+  double s = c.gn * (x[0] + c.fa), t = c.gt * x[1];
+  if (!c.roll) x[2] = 0.0;
+  if (std::abs(t) <= c.a * s && (!c.roll || std::abs(c.gr * x[2]) <= c.b * s)) return;  // inside
+  if (!c.roll) {
+    project_wedge(s, t, c.a);
+    x[0] = s / c.gn - c.fa;
+    x[1] = t / c.gt;
     x[2] = 0.0;
     return;
   }
-  const double gr = std::sqrt(R[2]);
-  double r = gr * x[2];
-  project_pyramid(s, t, r, mu * gt / gn, mur * gr / gn);
-  x[0] = s / gn - fa;
-  x[1] = t / gt;
-  x[2] = r / gr;
+  double r = c.gr * x[2];
+  project_pyramid(s, t, r, c.a, c.b);
+  x[0] = s / c.gn - c.fa;
+  x[1] = t / c.gt;
+  x[2] = r / c.gr;
+}
+
+void project_cone(double x[3], const double R[3], double fa, double mu, double mur, bool roll) {
+  project_cone(x, cone_metric(R, fa, mu, mur, roll));
 }
 
 }  // namespace cemcd::detail

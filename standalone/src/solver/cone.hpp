@@ -12,4 +12,15 @@ namespace cemcd::detail {
 // metric diag(R); with roll false, P_r is set to 0 (no rolling resistance).
 void project_cone(double x[3], const double R[3], double fa, double mu, double mur, bool roll);
 
+// The same with the metric's square roots and the scaled slopes computed
+// once (the z-step projects every contact at every iteration).
+struct ConeMetric {
+  double gn = 1.0, gt = 1.0, gr = 1.0;  // sqrt(R) per row
+  double a = 0.0, b = 0.0;              // the slopes mu, mur in the scaled coordinates
+  double fa = 0.0;
+  bool roll = false;
+};
+ConeMetric cone_metric(const double R[3], double fa, double mu, double mur, bool roll);
+void project_cone(double x[3], const ConeMetric& c);
+
 }  // namespace cemcd::detail

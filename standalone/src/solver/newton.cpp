@@ -17,7 +17,7 @@ bool factorize(NewtonScratch& m, const SolveInput& in) {
   m.weight.assign(m.free.size(), 0.0);
   for (std::size_t j = 0; j < m.free.size(); ++j)
     if (m.free[j]) m.weight[j] = 1.0 / gamma[j];
-  const bool ok = velocity_system_factorize(m.sys, in.cs, in.s.disks.solver, m.weight);
+  const bool ok = velocity_system_factorize(m.sys, in.cs, m.weight);
   m.free_factored = m.free;
   return ok;
 }
@@ -258,7 +258,7 @@ StepReport solve_newton(const SolveInput& in) {
       m.f.assign(3 * nc, 0.0);
       for (std::size_t j = 0; j < 3 * nc; ++j)
         if (m.free[j]) m.f[j] = -m.g[j] / prox.gamma[j];
-      add_rows_transposed(m.sys, in.cs, bodies, m.f, m.rhs);
+      add_rows_transposed(m.sys, in.cs, m.f, m.rhs);
       Eigen::Map<const Eigen::VectorXd> rhs(m.rhs.data(), m.sys.dofs);
       Eigen::Map<Eigen::VectorXd> dv(m.dv.data(), m.sys.dofs);
       dv = m.sys.ldlt.solve(rhs);

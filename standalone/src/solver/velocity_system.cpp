@@ -99,7 +99,8 @@ std::size_t VelocitySystem::bytes() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   // K and its factor: values and indices (Eigen keeps no capacity beyond them).
   const std::size_t k_bytes = static_cast<std::size_t>(K.nonZeros()) * (sizeof(double) + sizeof(int));
-  return b(first_dof) + b(n_dof) + b(dof_mass) + b(pairs) + b(slot) + b(diag_slot) + 3 * k_bytes;
+  return b(first_dof) + b(n_dof) + b(dof_mass) + b(pairs) + b(slot) + b(diag_slot) + b(rows) + b(dof_of) +
+         3 * k_bytes;
 }
 
 Rows rows_of(const Constraint& c, const SolverBody& A, const SolverBody& B) {
@@ -129,18 +130,25 @@ void velocity_system_begin(VelocitySystem& m, const std::vector<Constraint>& cs,
   for (std::size_t k = 0; !repattern && k < cs.size(); ++k) repattern = m.pairs[k] != pair_key(cs[k]);
   if (repattern) analyze(m, cs);
   dof_masses(m, bodies);
+  m.rows.resize(cs.size());
+  m.dof_of.resize(cs.size());
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const Constraint& c = cs[k];
+    if (c.a < 0) continue;
+    m.rows[k] = rows_of(c, bodies[c.a], bodies[c.b]);
+    slot_dofs(m, c, m.dof_of[k].data());
+  }
   m.factorized = false;
 }
 
-bool velocity_system_factorize(VelocitySystem& m, const std::vector<Constraint>& cs,
-                               const std::vector<SolverBody>& bodies, const std::vector<double>& D) {
+bool velocity_system_factorize(VelocitySystem& m, const std::vector<Constraint>& cs, const std::vector<double>& D) {
   double* val = m.K.valuePtr();
   std::fill(val, val + m.K.nonZeros(), 0.0);
   for (int d = 0; d < m.dofs; ++d) val[m.diag_slot[d]] += m.dof_mass[d];
   for (std::size_t k = 0; k < cs.size(); ++k) {
     const Constraint& c = cs[k];
     if (c.a < 0) continue;
-    const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
+    const Rows& R = m.rows[k];
     const std::int32_t* slot = &m.slot[21 * k];
     for (int j = 0; j < 3; ++j) {
       const double w = D[3 * k + j];
@@ -157,15 +165,13 @@ bool velocity_system_factorize(VelocitySystem& m, const std::vector<Constraint>&
   return m.factorized;
 }
 
-void add_rows_transposed(const VelocitySystem& m, const std::vector<Constraint>& cs,
-                         const std::vector<SolverBody>& bodies, const std::vector<double>& f,
+void add_rows_transposed(const VelocitySystem& m, const std::vector<Constraint>& cs, const std::vector<double>& f,
                          std::vector<double>& rhs) {
   for (std::size_t k = 0; k < cs.size(); ++k) {
     const Constraint& c = cs[k];
     if (c.a < 0) continue;
-    const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
-    int g[6];
-    slot_dofs(m, c, g);
+    const Rows& R = m.rows[k];
+    const int* g = m.dof_of[k].data();
     for (int j = 0; j < 3; ++j) {
       const double fj = f[3 * k + j];
       if (fj == 0.0) continue;
@@ -175,15 +181,14 @@ void add_rows_transposed(const VelocitySystem& m, const std::vector<Constraint>&
   }
 }
 
-void rows_times(const VelocitySystem& m, const std::vector<Constraint>& cs, const std::vector<SolverBody>& bodies,
-                const std::vector<double>& dv, std::vector<double>& out) {
+void rows_times(const VelocitySystem& m, const std::vector<Constraint>& cs, const std::vector<double>& dv,
+                std::vector<double>& out) {
   out.assign(3 * cs.size(), 0.0);
   for (std::size_t k = 0; k < cs.size(); ++k) {
     const Constraint& c = cs[k];
     if (c.a < 0) continue;
-    const Rows R = rows_of(c, bodies[c.a], bodies[c.b]);
-    int g[6];
-    slot_dofs(m, c, g);
+    const Rows& R = m.rows[k];
+    const int* g = m.dof_of[k].data();
     for (int j = 0; j < 3; ++j) {
       double s = 0.0;
       for (int p = 0; p < 6; ++p)
