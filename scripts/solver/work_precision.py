@@ -15,6 +15,7 @@ table of the CPU time each setting needs to reach a velocity error of 1e-3
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 import subprocess
@@ -37,6 +38,12 @@ SETTINGS = [
       "solver.max_iter=100000", "--set", "solver.check_every=1000"]),
     ("newton",
      ["--method", "newton", "--set", "solver.velocity_tol=1e-12", "--set", "solver.max_iter=100000"]),
+    ("admm, 20k iterations",
+     ["--method", "admm", "--set", "solver.tol=1e-14", "--set", "solver.tol_max=1e-14", "--set",
+      "solver.max_iter=20000", "--set", "solver.check_every=10"]),
+    ("admm, tol 1e-7 / 1.5e-6 (its stopping rule)",
+     ["--method", "admm", "--set", "solver.tol=1e-7", "--set", "solver.tol_max=1.5e-6", "--set",
+      "solver.max_iter=20000", "--set", "solver.check_every=10"]),
 ]
 
 
@@ -77,7 +84,11 @@ def main() -> int:
     for f in fixtures:
         results[f.name] = {}
         for label, args in SETTINGS:
-            key = label.split(",")[0].replace(" ", "_") + "_" + str(abs(hash(label)) % 10000)
+            # The same run (setting, arguments, state and reference bytes) is read back, not run again.
+            digest = hashlib.sha1(json.dumps([label, args]).encode())
+            for name in ("state.bin", "reference.bin"):
+                digest.update((f / name).read_bytes())
+            key = label.split(",")[0].replace(" ", "_") + "_" + digest.hexdigest()[:10]
             print(f"work_precision: {f.name}: {label}", file=sys.stderr)
             results[f.name][label] = run(cemcd, f, args, out / "runs" / f"{f.name}__{key}.json")
 
@@ -115,12 +126,14 @@ def main() -> int:
             d = results[f.name][label]
             t = cpu_to_reach(d["records"], 1e-3)
             final = d.get("velocity_error")
-            cells.append(f"{t:.3g} s" if t is not None else f"not reached (final {final:.2g}, {d['cpu_s']:.3g} s)")
+            end = f"{'stops' if d['report']['converged'] else 'capped'} at {final:.2g}, {d['cpu_s']:.3g} s"
+            cells.append(f"{t:.3g} s ({end})" if t is not None else f"not reached ({end})")
         lines.append(f"| {f.name} | {any_run['disks']} | {any_run['contacts']} | " + " | ".join(cells) + " |")
     table = "\n".join(lines) + "\n"
     (out / "work_precision.md").write_text(
-        "CPU time of one step to a true velocity error of 1e-3 (against the fixture's reference), "
-        "by `scripts/solver/work_precision.py`.\n\n" + table)
+        "CPU time of one step to a true velocity error of 1e-3 (against the fixture's reference), and where "
+        "each setting ends (stops: its own rule; capped: max_iter), by `scripts/solver/work_precision.py`.\n\n"
+        + table)
     print(table)
     return 0
 

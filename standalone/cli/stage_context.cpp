@@ -69,9 +69,10 @@ void StageContext::after_step(std::optional<double> gamma, double gamma_max) {
     ++tally.unconverged_steps;
     if (book_.warnings_printed < kMaxIterWarnings) {
       log_ << fmt::format(
-          "cemcd: warning: step {} ({}): NLGS stopped at solver.max_iter = {} without converging "
+          "cemcd: warning: step {} ({}): the solver ({}) stopped at solver.max_iter = {} without converging "
           "(residual_qm = {:.3g}, residual_max = {:.3g})\n",
-          world_.step_index(), stage_label_, report.iterations, report.residual_qm, report.residual_max);
+          world_.step_index(), stage_label_, method_name(world_.state().solver.method), report.iterations,
+          report.residual_qm, report.residual_max);
       if (++book_.warnings_printed == kMaxIterWarnings)
         log_ << "cemcd: warning: further unconverged steps are only counted (summary.json: unconverged_steps)\n";
     }

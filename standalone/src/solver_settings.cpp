@@ -66,7 +66,8 @@ std::vector<SolverSettingSpec> make_specs() {
   method.meaning =
       "how the contact impulses of a step are solved: nlgs (sweeps of the rigid law to tol / tol_max), "
       "nlgs_proximal (sweeps of the proximal law to tol / tol_max on its natural-map residual), newton "
-      "(experimental: projected Newton with a sparse LDL^T, to velocity_tol); docs/solver.md";
+      "(experimental: projected Newton with a sparse LDL^T, to velocity_tol), admm (ADMM with a sparse LDL^T, then "
+      "proximal sweeps, to tol / tol_max on the natural-map residual); docs/solver.md";
   method.since = 9;
   return {
       number("dt", "s", stb::dt, "a time step", "time step", 4, &StepSettings::dt),
@@ -104,7 +105,7 @@ std::vector<SolverSettingSpec> make_specs() {
              "this",
              9, &SolverSettings::velocity_tol),
       number("proximal_stiffness", "dimensionless", sb::proximal_stiffness, "a contact stiffness ratio",
-             "newton, nlgs_proximal: the proximal problem's contact stiffness, x 1 / (W_jj dt^2): a contact takes "
+             "newton, nlgs_proximal, admm: the proximal problem's contact stiffness, x 1 / (W_jj dt^2): a contact takes "
              "its impulse change over a step as a spring; larger is closer to rigid (docs/solver.md)",
              9, &SolverSettings::proximal_stiffness),
       integer("newton_sweeps", "sweeps", sb::newton_sweeps, "a number of sweeps",

@@ -139,7 +139,7 @@ struct SolverSettings {
   // (M-norm of the last correction / M-norm of the velocities) is below
   // this. Dimensionless.
   double velocity_tol = 1e-4;
-  // newton, nlgs_proximal: they solve the step's proximal problem (src/solver/
+  // newton, nlgs_proximal, admm: they solve the step's proximal problem (src/solver/
   // proximal.hpp): each contact takes its impulse change over the step as a
   // spring of stiffness proximal_stiffness / (W_jj dt^2); larger is closer
   // to rigid (the rigid problem is ill-posed: docs/solver.md). Dimensionless.
