@@ -12,7 +12,7 @@ with four solver settings, everything else equal:
   loose  LMGC90-style: tol 1.666e-4 (quadratic mean), tol_max 1e6 (never binds), check_every 50, extrapolate 0
   base_long  base sheared further (its rows repeat base's bit for bit up to base's gamma_max)
 
-  band_numerics.py cases  [--work DIR]                 write the case files (DIR/cases)
+  band_numerics.py cases  [--work DIR] [--n N] [--seed S]   write the case files (DIR/cases)
   band_numerics.py run    [--work DIR] [NAME ...]      run what is missing, one cemcd at a time, nice 19
   band_numerics.py report [--work DIR] [--out DIR]     table (table.csv, table.md), figure, summaries
 
@@ -408,12 +408,16 @@ def report(work, outdir):
 
 # ------------------------------------------------------------------ main
 def main():
+    global N, SEED
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("command", choices=["cases", "run", "report"])
     ap.add_argument("names", nargs="*")
     ap.add_argument("--work", type=Path, default=Path("/tmp/band"))
+    ap.add_argument("--n", type=int, default=N, help=f"disks (default {N})")
+    ap.add_argument("--seed", type=int, default=SEED, help=f"the sample's seed (default {SEED})")
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[2] / "results" / "band-2500")
     a = ap.parse_intermixed_args()
+    N, SEED = a.n, a.seed
     if a.command == "cases":
         write_cases(a.work)
     elif a.command == "run":
