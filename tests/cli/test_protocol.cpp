@@ -519,5 +519,27 @@ TEST(cli_protocol, ResumeOfAnotherCaseIsRejected) {
   EXPECT_NE(d.err.find("--resume"), std::string::npos) << d.err;
 }
 
+// The admm method keeps nothing between steps that a checkpoint lacks (its
+// factorization's pattern and penalty are rebuilt every step): a run stopped
+// and resumed writes the same bytes as one that was not.
+TEST(cli_protocol, AdmmStopAndResumeGivesTheSameBytes) {
+  TempDir tmp;
+  const std::vector<std::string> admm = {"--set", "solver.method=admm", "--set", "solver.max_iter=3000"};
+  auto run = [&](const fs::path& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"run", case_path("tiny_sample.toml").string(), "--out", out.string()};
+    args.insert(args.end(), admm.begin(), admm.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = run_cemcd(args, tmp.path());
+    EXPECT_EQ(r.status, 0) << r.err;
+  };
+  run(tmp / "ref", {});
+  const json s = json::parse(read_text(tmp / "ref" / "summary.json"));
+  ASSERT_GT(s.at("steps").at("value").get<std::int64_t>(), 400);
+  run(tmp / "stopped", {"--stop-after-steps", "237"});
+  EXPECT_FALSE(fs::exists(tmp / "stopped" / "summary.json"));
+  run(tmp / "stopped", {"--resume"});
+  expect_same_tree(tmp / "ref", tmp / "stopped");
+}
+
 }  // namespace
 }  // namespace cemcd::test
