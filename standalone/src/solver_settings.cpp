@@ -113,7 +113,8 @@ std::vector<SolverSettingSpec> make_specs() {
       integer("newton_max_solves", "solves", sb::newton_max_solves, "a number of solves",
               "newton: linear solves per step at most", 9, &SolverSettings::newton_max_solves),
       number("admm_penalty", "dimensionless", sb::admm_penalty, "a penalty ratio",
-             "admm: the penalty of a contact's row, x its Delassus diagonal W_jj (docs/solver.md)", 11,
+             "admm: the starting penalty of a contact's row, x W_jj / sqrt(proximal_stiffness), W_jj its Delassus "
+             "diagonal (docs/solver.md)", 11,
              &SolverSettings::admm_penalty),
       number("admm_relaxation", "dimensionless", sb::admm_relaxation, "a relaxation factor",
              "admm: over-relaxation of the z-step; 1: none", 11, &SolverSettings::admm_relaxation),

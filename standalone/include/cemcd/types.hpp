@@ -146,12 +146,12 @@ struct SolverSettings {
   double proximal_stiffness = 1e6;
   int newton_sweeps = 2;      // newton: NLGS sweeps before each status guess, sweeps
   int newton_max_solves = 40; // newton: linear solves per step at most, solves
-  // admm (src/solver/admm.hpp): the starting penalty R = admm_penalty x W_jj
-  // per row, adapted every admm_adapt_every iterations (0: fixed) by residual
-  // balancing; the z-step over-relaxed by admm_relaxation. Measured on the
-  // fixtures (docs/solver.md): 1e-3 suits the cemented ones, the cohesionless
-  // ones move to ~3e-2. Dimensionless; iterations.
-  double admm_penalty = 1e-3;
+  // admm (src/solver/admm.hpp): the starting penalty R = admm_penalty x W_jj /
+  // sqrt(proximal_stiffness) per row, adapted every admm_adapt_every
+  // iterations (0: fixed) by residual balancing; the z-step over-relaxed by
+  // admm_relaxation. Measured on the fixtures (docs/solver.md): 1 suits the
+  // cemented ones, the cohesionless ones move to ~30. Dimensionless; iterations.
+  double admm_penalty = 1.0;
   double admm_relaxation = 1.6;  // in [1, 1.9]; 1: none
   int admm_adapt_every = 20;
   int admm_iterations = 2000;    // admm: ADMM iterations at most, before the proximal sweeps that polish

@@ -55,6 +55,11 @@ StepReport solve_admm(const SolveInput& in) {
   m.c.assign(rows, 0.0);
   m.f.assign(rows, 0.0);
   m.shift.assign(nc, 0.0);
+  // The penalty at which ADMM converges fastest on a quadratic problem is
+  // about the geometric mean of its Hessian's extreme eigenvalues: here W_jj
+  // and Gamma_jj = W_jj / proximal_stiffness, so W_jj / sqrt(proximal_stiffness)
+  // (measured: docs/solver.md, "admm").
+  const double penalty0 = st.admm_penalty / std::sqrt(st.proximal_stiffness);
   std::vector<ContactBounds> bounds(nc);
   std::vector<std::uint8_t> roll(nc, 0);
   for (std::size_t k = 0; k < nc; ++k) {
@@ -68,7 +73,7 @@ StepReport solve_admm(const SolveInput& in) {
     const double wjj[3] = {W.nn, W.tt, W.rr};
     for (int j = 0; j < 3; ++j) {
       if (j == 2 && !roll[k]) continue;
-      m.R[3 * k + j] = st.admm_penalty * wjj[j];
+      m.R[3 * k + j] = penalty0 * wjj[j];
       m.D[3 * k + j] = 1.0 / (m.R[3 * k + j] + prox.gamma[3 * k + j]);
     }
     local_velocity_of(contacts[k], c, in.free_bodies, L, &m.q[3 * k]);
@@ -109,7 +114,7 @@ StepReport solve_admm(const SolveInput& in) {
   const double alpha = st.admm_relaxation;
   SolveProgress progress;
   progress.factorizations = rep.factorizations;
-  double penalty = st.admm_penalty, primal2 = 0.0, dual2 = 0.0, z2 = 0.0, y2 = 0.0;
+  double penalty = penalty0, primal2 = 0.0, dual2 = 0.0, z2 = 0.0, y2 = 0.0;
   const int admm_end = std::min(st.max_iter, st.admm_iterations);
   while (!rep.converged && rep.iterations < admm_end) {
     if (st.admm_adapt_every <= 0) primal2 = dual2 = z2 = y2 = 0.0;
