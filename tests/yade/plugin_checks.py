@@ -212,8 +212,11 @@ check(cd.warmStart == 0.9, 'warmStart = 0.9 is taken and the engine steps')
 cd.solverSettings = 'method=nlgs_proximal proximal_stiffness=1e5'
 O.step()
 check(cd.solverSettings.startswith('method=nlgs_proximal'), 'solverSettings method=nlgs_proximal is taken and the engine steps')
+cd.solverSettings = 'method=admm admm_penalty=2 admm_iterations=500'
+O.step()
+check(cd.solverSettings.startswith('method=admm'), 'solverSettings method=admm is taken and the engine steps')
 for bad, name in (('tolerance=1', 'solver.tolerance'), ('proximal_stiffness=0.5', 'solver.proximal_stiffness'),
-                  ('method=gauss', 'solver.method')):
+                  ('method=gauss', 'solver.method'), ('admm_relaxation=2', 'solver.admm_relaxation')):
     cd.solverSettings = bad
     try:
         O.step()
