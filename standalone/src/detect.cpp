@@ -209,7 +209,9 @@ void rebuild_contacts(WorldState& s) {
             // Checked before rounding: lround of a huge or NaN ratio is undefined (UBSan, fuzzing).
             const double images = dx / s.width;
             if (!(std::abs(images) <= 32767.0))
-              throw std::overflow_error("cemcd: periodic image of a contact beyond 32767 widths");
+              throw SimulationError(
+                  "a contact's periodic image beyond 32767 widths (the disks have left the sample: speeds "
+                  "or loads far beyond the case's scale)");
             shift = static_cast<std::int32_t>(-std::lround(images));
             dx += shift * s.width;
           }

@@ -240,5 +240,21 @@ TEST(cli_case_limits, AStepFractionThatJumpsOverTheSmallestDiskIsRefused) {
   expect_refused(text + "9999999999999999999999999991.00\n", "stage[0].step_fraction");
 }
 
+// Found by fuzz_case_file (tests/fuzz/regressions/case_file/
+// absurd_v_max_overflows_periodic_images): every key within its bounds, but
+// initial speeds of 1.7e120 m/s carry the disks out of the periodic images
+// in the first step. The run stops with one line saying so, exit 1, and no
+// summary (a result of a sample that left the box is not a result).
+TEST(cli_case_limits, DisksThatLeaveTheBoxStopTheRunWithAMessage) {
+  TempDir tmp;
+  const fs::path found =
+      fs::path(CEMCD_SOURCE_DIR) / "tests/fuzz/regressions/case_file/absurd_v_max_overflows_periodic_images";
+  const RunResult r = run_cemcd(
+      {"run", found.string(), "--out", (tmp / "out").string(), "--set", "stage.0.max_time=0.01"}, tmp.path());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("the disks have left the sample"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "out" / "summary.json"));
+}
+
 }  // namespace
 }  // namespace cemcd::test

@@ -54,6 +54,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)world.contacts();
     (void)world.kinetic_energy();
   } catch (const cemcd::InputError&) {
+  } catch (const cemcd::SimulationError&) {  // absurd inputs that pass their checks: refused with a message
   }
   return 0;
 }

@@ -262,6 +262,15 @@ class InputError : public std::runtime_error {
   std::string key_;
 };
 
+// A state the model cannot represent any more, reached from inputs that
+// pass their checks but together are absurd (e.g. initial speeds that carry
+// disks beyond the periodic images a contact can record in one step): the
+// step stops with what went wrong, as a bad input would.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // Contact endpoints that are walls (contacts.csv convention).
 inline constexpr std::int32_t kBottomWall = -1;
 inline constexpr std::int32_t kTopWall = -2;
