@@ -178,6 +178,22 @@ nlohmann::ordered_json settings_json(const Settings& s) {
   return j;
 }
 
+nlohmann::ordered_json report_json(const StepReport& r) {
+  nlohmann::ordered_json j;
+  j["sweeps"] = r.iterations;
+  j["solves"] = r.solves;
+  j["factorizations"] = r.factorizations;
+  j["converged"] = r.converged;
+  j["estimate"] = std::isfinite(r.velocity_estimate) ? nlohmann::ordered_json(r.velocity_estimate)
+                                                     : nlohmann::ordered_json();
+  j["constraints"] = r.n_constraints;
+  j["open"] = r.n_open;
+  j["stick"] = r.n_stick;
+  j["slide"] = r.n_slide;
+  j["roll"] = r.n_roll;
+  return j;
+}
+
 // One measured step. `ref` may be null (no error columns).
 struct Measured {
   nlohmann::ordered_json records = nlohmann::ordered_json::array();
@@ -257,11 +273,7 @@ Measured measure_step(const WorldState& state, const Settings& settings, const R
   out.records.back()["wall_s"] = out.wall_s;
   // --state-steps: the trajectory goes on from the measured step; each step's work and CPU time.
   auto step_row = [](const StepReport& r, double cpu) {
-    nlohmann::ordered_json row;
-    row["sweeps"] = r.iterations;
-    row["solves"] = r.solves;
-    row["factorizations"] = r.factorizations;
-    row["converged"] = r.converged;
+    nlohmann::ordered_json row = report_json(r);
     row["residual"] = r.residual_qm;
     row["cpu_s"] = cpu;
     return row;
@@ -276,21 +288,6 @@ Measured measure_step(const WorldState& state, const Settings& settings, const R
   return out;
 }
 
-nlohmann::ordered_json report_json(const StepReport& r) {
-  nlohmann::ordered_json j;
-  j["sweeps"] = r.iterations;
-  j["solves"] = r.solves;
-  j["factorizations"] = r.factorizations;
-  j["converged"] = r.converged;
-  j["estimate"] = std::isfinite(r.velocity_estimate) ? nlohmann::ordered_json(r.velocity_estimate)
-                                                     : nlohmann::ordered_json();
-  j["constraints"] = r.n_constraints;
-  j["open"] = r.n_open;
-  j["stick"] = r.n_stick;
-  j["slide"] = r.n_slide;
-  j["roll"] = r.n_roll;
-  return j;
-}
 
 int make_reference(const fs::path& dir, const WorldState& state, const Settings& a,
                    const BenchStateOptions& o) {

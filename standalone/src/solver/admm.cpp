@@ -90,12 +90,14 @@ StepReport solve_admm(const SolveInput& in) {
   update_metrics();
   if (!velocity_system_factorize(m.sys, in.cs, m.D)) return rep;
   ++rep.factorizations;
-  for (std::size_t k = 0; k < nc; ++k) {
-    const Constraint& c = in.cs[k];
-    if (c.a < 0) continue;
-    for (int j = 0; j < 3; ++j) contacts[k].impulse[j] = m.z[3 * k + j];
-  }
-  in.rebuild_velocities();
+  // The impulses z into the contacts, and the velocities that go with them.
+  auto take_z = [&] {
+    for (std::size_t k = 0; k < nc; ++k)
+      if (in.cs[k].a >= 0)
+        for (int j = 0; j < 3; ++j) contacts[k].impulse[j] = m.z[3 * k + j];
+    in.rebuild_velocities();
+  };
+  take_z();
   for (std::size_t k = 0; k < nc; ++k) {
     const Constraint& c = in.cs[k];
     if (c.a < 0) continue;
@@ -114,6 +116,23 @@ StepReport solve_admm(const SolveInput& in) {
   const double alpha = st.admm_relaxation;
   SolveProgress progress;
   progress.factorizations = rep.factorizations;
+  // A convergence check of the present impulses and velocities (consistent:
+  // after take_z(), or in the polish): the natural-map residual against tol /
+  // tol_max, the estimate from the velocity change since the last check.
+  auto check = [&] {
+    const NaturalMapResidual r = natural_map(&prox, contacts, in.cs, bodies, L);
+    rep.residual_qm = r.rms;
+    rep.residual_max = r.max;
+    rep.converged = r.rms <= st.tol && r.max <= st.tol_max;
+    const double n2 = velocity_scale2(bodies, in.free_bodies);
+    const double d2 = velocity_difference_norm2(bodies, m.at_check);
+    rep.velocity_estimate = n2 > 0.0 ? std::sqrt(d2 / n2) : std::sqrt(d2);
+    m.at_check = bodies;
+    progress.sweeps = rep.iterations;
+    progress.solves = rep.solves;
+    progress.estimate = rep.velocity_estimate;
+    in.observe(progress);
+  };
   double penalty = penalty0, primal2 = 0.0, dual2 = 0.0, z2 = 0.0, y2 = 0.0;
   const int admm_end = std::min(st.max_iter, st.admm_iterations);
   while (!rep.converged && rep.iterations < admm_end) {
@@ -193,47 +212,18 @@ StepReport solve_admm(const SolveInput& in) {
     if (st.admm_adapt_every > 0 && rep.iterations % st.admm_adapt_every == 0) primal2 = dual2 = z2 = y2 = 0.0;
     progress.local_solves += static_cast<std::int64_t>(in.n_active);
     if (rep.iterations == 1 || rep.iterations % st.check_every == 0 || rep.iterations == admm_end) {
-      for (std::size_t k = 0; k < nc; ++k)
-        if (in.cs[k].a >= 0)
-          for (int j = 0; j < 3; ++j) contacts[k].impulse[j] = m.z[3 * k + j];
-      in.rebuild_velocities();
-      const NaturalMapResidual r = natural_map(&prox, contacts, in.cs, bodies, L);
-      rep.residual_qm = r.rms;
-      rep.residual_max = r.max;
-      rep.converged = r.rms <= st.tol && r.max <= st.tol_max;
-      const double n2 = velocity_scale2(bodies, in.free_bodies);
-      const double d2 = velocity_difference_norm2(bodies, m.at_check);
-      rep.velocity_estimate = n2 > 0.0 ? std::sqrt(d2 / n2) : std::sqrt(d2);
-      m.at_check = bodies;
-      progress.sweeps = rep.iterations;
-      progress.solves = rep.solves;
-      progress.estimate = rep.velocity_estimate;
-      in.observe(progress);
+      take_z();
+      check();
     }
   }
-  for (std::size_t k = 0; k < nc; ++k)
-    if (in.cs[k].a >= 0)
-      for (int j = 0; j < 3; ++j) contacts[k].impulse[j] = m.z[3 * k + j];
-  in.rebuild_velocities();
+  take_z();
   // The polish: proximal sweeps (local exact solves) from the ADMM's iterate,
   // to tol / tol_max or max_iter iterations in all.
   while (!rep.converged && rep.iterations < st.max_iter) {
     proximal_sweep(prox, contacts, in.cs, bodies, L);
     ++rep.iterations;
     progress.local_solves += static_cast<std::int64_t>(in.n_active);
-    if (rep.iterations % st.check_every == 0 || rep.iterations == st.max_iter) {
-      const NaturalMapResidual r = natural_map(&prox, contacts, in.cs, bodies, L);
-      rep.residual_qm = r.rms;
-      rep.residual_max = r.max;
-      rep.converged = r.rms <= st.tol && r.max <= st.tol_max;
-      const double n2 = velocity_scale2(bodies, in.free_bodies);
-      const double d2 = velocity_difference_norm2(bodies, m.at_check);
-      rep.velocity_estimate = n2 > 0.0 ? std::sqrt(d2 / n2) : std::sqrt(d2);
-      m.at_check = bodies;
-      progress.sweeps = rep.iterations;
-      progress.estimate = rep.velocity_estimate;
-      in.observe(progress);
-    }
+    if (rep.iterations % st.check_every == 0 || rep.iterations == st.max_iter) check();
   }
   count_statuses(in, rep);
   return rep;
